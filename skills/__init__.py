@@ -1,0 +1,1 @@
+"""Registered skills, one package per skill (``skills/<name>/``). Imported on first lookup."""

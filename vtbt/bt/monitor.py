@@ -1,0 +1,100 @@
+"""Status observation for every vtbt node: the event log's source, at near-zero tick cost.
+
+Each node's ``status`` is a property; the setter records a transition only when the status
+really changes, so a steady RUNNING tree logs nothing and the cost per node-tick stays flat as
+the tree grows. Resets of finished nodes to INVALID are bookkeeping and are not logged; a RUNNING
+node going INVALID was pre-empted and is logged as HALTED.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from typing import IO, Any, Callable
+
+from py_trees.common import Status
+
+RUNNING, INVALID, FAILURE = Status.RUNNING, Status.INVALID, Status.FAILURE
+_LABEL = {Status.SUCCESS: "SUCCESS", Status.FAILURE: "FAILURE", Status.RUNNING: "RUNNING", Status.INVALID: "HALTED"}
+
+
+class Observed:
+    """Mixin placed before a py_trees class: observes status changes for the event log."""
+
+    _vt_status: Status = INVALID
+    _vt_monitor: "Monitor | None" = None
+    _vt_path: str = ""
+    _vt_originates: bool = True  # a FAILURE here is its own (leaves, timeouts), not a child's
+
+    def _vt_get_status(self) -> Status:
+        return self._vt_status
+
+    def _vt_set_status(self, new: Status) -> None:
+        old = self._vt_status
+        if new is not old:
+            self._vt_status = new
+            m = self._vt_monitor
+            if m is not None and (new is not INVALID or old is RUNNING):
+                m.record(self, old, new)
+
+    status = property(_vt_get_status, _vt_set_status)
+
+
+class Monitor:
+    """Collects transitions during a tick; the runner stamps and flushes them after it.
+
+    Args:
+        sink: where JSON lines go (a file opened by the runner), or None to keep them in memory.
+        clock: returns the robot clock in seconds (simulated or wall).
+    """
+
+    def __init__(self, sink: IO[str] | None, clock: Callable[[], float]):
+        self.sink = sink
+        self.clock = clock
+        self.pending: list[tuple[float, str, Status, Status, str]] = []
+        self.kept: list[dict[str, Any]] = []  # when there is no sink
+        self.cause: tuple[str, str] | None = None  # (node path, reason) of the latest originating failure
+        self.t0_wall = time.time()
+        self.tick = 0
+
+    def record(self, node: Observed, old: Status, new: Status) -> None:
+        reason = ""
+        if new is FAILURE:
+            reason = getattr(node, "feedback_message", "") or ""
+            if node._vt_originates:
+                self.cause = (node._vt_path, reason)
+            elif self.cause is not None:
+                reason = reason or f"because {self.cause[0]} failed"
+        self.pending.append((time.time(), node._vt_path, old, new, reason))
+
+    def write(self, record: dict[str, Any]) -> None:
+        if self.sink is None:
+            self.kept.append(record)
+        else:
+            self.sink.write(json.dumps(record, default=str) + "\n")
+
+    def flush(self) -> None:
+        """Stamp this tick's transitions with the robot clock and write them out."""
+        if self.pending:
+            sim = self.clock()
+            t0 = self.t0_wall
+            for wall, path, old, new, reason in self.pending:
+                rec = {"event": "status", "tick": self.tick, "sim_s": round(sim, 6), "wall_s": round(wall - t0, 6),
+                       "node": path, "from": _LABEL[old] if old is not INVALID else "IDLE", "to": _LABEL[new]}
+                if reason:
+                    rec["reason"] = reason
+                self.write(rec)
+            self.pending.clear()
+        if self.sink is not None:
+            self.sink.flush()
+        self.tick += 1
+
+    def events(self) -> list[dict[str, Any]]:
+        return self.kept
+
+
+def attach(root: Any, monitor: Monitor | None) -> None:
+    """Point every vtbt node under ``root`` at ``monitor`` (None switches logging off)."""
+    for node in root.iterate():
+        if isinstance(node, Observed):
+            node._vt_monitor = monitor

@@ -1,0 +1,118 @@
+"""The Skill base class: a py_trees leaf with declared params and typed ports.
+
+Lifecycle (py_trees): ``__init__`` is cheap and offline (renders without a robot), ``setup()``
+acquires robot parts once, ``initialise()`` runs on each activation, ``update()`` does one
+non-blocking step per tick, ``terminate()`` cancels outside work. vtbt calls ``terminate`` at most
+once per activation even under a Parallel.
+
+Skills see only ``self.ctx.robot`` (robot interfaces), ``self.clock_s()`` (the robot's clock) and
+their ports; never a backend.
+"""
+
+from __future__ import annotations
+
+from types import MappingProxyType
+from typing import Any, ClassVar
+
+import py_trees
+from py_trees.common import Status
+
+from ..errors import PortError
+from .monitor import Observed
+from .ports import Literal, Param, Port
+from .types import get_type
+
+_STORAGE = py_trees.blackboard.Blackboard.storage  # py_trees' own store: its tools see vtbt keys
+
+
+class RunContext:
+    """What the runner gives every node of one tree: the robot's clock and its parts."""
+
+    def __init__(self, clock: Any = None, robot: Any = None):
+        self.clock = clock  # has now_s(); owned by the backend
+        self.robot = robot
+
+
+class Skill(Observed, py_trees.behaviour.Behaviour):
+    """Base of every registered skill. Subclasses declare ``params``, ``inputs`` and ``outputs``.
+
+    SUCCESS/FAILURE/RUNNING mean what each skill's docstring says; a FAILURE carries its reason
+    (``return self.fail("why")``), which the event log and run summary show.
+    """
+
+    skill_name: ClassVar[str] = ""
+    params: ClassVar[dict[str, Param]] = {}
+    inputs: ClassVar[dict[str, Port]] = {}
+    outputs: ClassVar[dict[str, Port]] = {}
+
+    def __init__(
+        self,
+        name: str,
+        params: dict[str, Any] | None = None,
+        inputs: dict[str, Any] | None = None,
+        outputs: dict[str, str] | None = None,
+        ctx: RunContext | None = None,
+    ):
+        super().__init__(name=name)
+        values = {k: p.default for k, p in self.params.items()}
+        values.update(params or {})
+        self.p = MappingProxyType(values)
+        # input port -> full blackboard key (str) or Literal; output port -> full key
+        self._in: dict[str, Any] = {k: Literal(None if p.required else p.default) for k, p in self.inputs.items()}
+        self._in.update(inputs or {})
+        self._out: dict[str, str] = dict(outputs or {})
+        self._out_check = {k: get_type(p.type).check for k, p in self.outputs.items()}
+        self.ctx = ctx or RunContext()
+        self._bb = self.attach_blackboard_client(name=name)
+        for b in self._in.values():
+            if isinstance(b, str):
+                self._bb.register_key(key=b, access=py_trees.common.Access.READ)
+        for key in self._out.values():
+            self._bb.register_key(key=key, access=py_trees.common.Access.WRITE)
+
+    # -- for skill authors --------------------------------------------------------------------
+    def read(self, port: str) -> Any:
+        """Value of an input port: the wired blackboard key's value, or its literal/default."""
+        b = self._in[port]
+        if b.__class__ is str:
+            try:
+                return _STORAGE[b]
+            except KeyError:
+                raise PortError(f"{self.name}: input '{port}' reads {{{b}}}, which has no value yet") from None
+        return b.value
+
+    def has(self, port: str) -> bool:
+        """Whether an input has a value to read now (wired key set, or a literal/default)."""
+        b = self._in[port]
+        return b in _STORAGE if b.__class__ is str else b.value is not None
+
+    def write(self, port: str, value: Any) -> None:
+        """Set an output port; the value is checked against the port's declared type."""
+        key = self._out.get(port)
+        if key is None:
+            if port not in self.outputs:
+                raise PortError(f"{self.name}: skill {self.skill_name!r} has no output port {port!r}")
+            return  # an unwired output is dropped by design
+        if not self._out_check[port](value):
+            raise PortError(
+                f"{self.name}: output '{port}' is {self.outputs[port].type}, got {type(value).__name__} {value!r}"
+            )
+        _STORAGE[key] = value
+
+    def fail(self, reason: str) -> Status:
+        """Return FAILURE with a reason for the log: ``return self.fail("no contact")``."""
+        self.feedback_message = reason
+        return Status.FAILURE
+
+    def clock_s(self) -> float:
+        """The robot's clock: simulated seconds in MuJoCo, wall seconds on hardware."""
+        return self.ctx.clock.now_s()
+
+    # -- py_trees plumbing -------------------------------------------------------------------
+    def stop(self, new_status: Status) -> None:
+        if new_status is Status.INVALID and self.status is Status.INVALID:
+            return  # already stopped (py_trees' Parallel may stop a child twice)
+        super().stop(new_status)
+
+    def initialise(self) -> None:
+        self.feedback_message = ""

@@ -1,0 +1,227 @@
+"""The ``vtbt`` command. Every error is one clear message and a non-zero exit, never a traceback.
+
+Exit status: 0 success, 1 tree FAILURE (run) or problems found (validate), 2 bad input,
+3 run halted (Ctrl-C, SIGTERM, time limit), 4 a skill raised (run) or an internal error.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+from .errors import TreeLoadError, VtbtError
+
+
+def _tree_files(args: list[str]) -> list[str]:
+    out: list[str] = []
+    for a in args:
+        p = Path(a)
+        if p.is_dir():
+            out.extend(sorted(str(f) for f in p.rglob("*.y*ml") if f.suffix in (".yaml", ".yml")))
+        elif p.exists():
+            out.append(a)
+        else:
+            raise VtbtError(f"{a}: no such file or directory")
+    if not out:
+        raise VtbtError(f"no tree files in {' '.join(args)}")
+    return out
+
+
+def cmd_validate(ns: argparse.Namespace) -> int:
+    from .bt.loader import validate_files
+
+    files = _tree_files(ns.trees)
+    diags = validate_files(files)
+    for d in diags:
+        print(d)
+    bad = len({d.file for d in diags})
+    print(f"{len(files)} file(s) checked: {len(files) - bad} ok, {bad} with {len(diags)} error(s)",
+          file=sys.stderr if diags else sys.stdout)
+    return 1 if diags else 0
+
+
+def cmd_show(ns: argparse.Namespace) -> int:
+    from .bt.loader import load_tree
+    from .bt.render import render
+
+    tree = load_tree(ns.tree)
+    text = render(tree, ns.format, ns.output)
+    if text is not None:
+        if ns.output:
+            _atomic_write(ns.output, text)
+        else:
+            sys.stdout.write(text)
+    else:
+        print(f"wrote {ns.output or tree.name + '.' + ns.format}")
+    return 0
+
+
+def _atomic_write(path: str, text: str) -> None:
+    tmp = f"{path}.tmp-{os.getpid()}"
+    Path(tmp).write_text(text, encoding="utf-8")
+    os.replace(tmp, path)
+
+
+def _parse_sets(items: list[str]) -> dict[str, Any]:
+    import yaml
+
+    out = {}
+    for it in items:
+        if "=" not in it:
+            raise VtbtError(f"--set {it!r}: write NAME=VALUE")
+        k, v = it.split("=", 1)
+        try:
+            out[k.strip()] = yaml.safe_load(v) if v.strip() else ""
+        except yaml.YAMLError as e:
+            raise VtbtError(f"--set {it!r}: value is not a YAML scalar/list: {e}") from None
+    return out
+
+
+def cmd_run(ns: argparse.Namespace) -> int:
+    from .backends.base import make_backend
+    from .bt.loader import load_tree
+    from .runtime.runner import run
+
+    sets = _parse_sets(ns.set or [])
+    tree = load_tree(ns.tree, provided=set(sets))
+    opts = {"scene": ns.scene} if ns.scene else {}
+    backend = make_backend(ns.backend, **opts)
+    log_dir = ns.record or os.path.join("runs", f"{tree.name}-{time.strftime('%Y%m%d-%H%M%S')}")
+    res = run(tree, backend, rate_hz=ns.rate, max_time_s=ns.max_time, seed=ns.seed, log_dir=log_dir, blackboard=sets)
+    line = f"{res.status}: '{tree.name}' after {res.ticks} ticks, {res.sim_s:.3f} s robot time ({res.wall_s:.2f} s wall)"
+    if res.failed_node:
+        line += f"\n  failed: {res.failed_node}: {res.reason}"
+    elif res.reason:
+        line += f" ({res.reason})"
+    print(line)
+    print(f"  log: {res.log_path}  (vtbt log {os.path.dirname(res.log_path)})")
+    return res.exit_code
+
+
+def cmd_log(ns: argparse.Namespace) -> int:
+    from .runtime.runner import format_timeline, read_log
+
+    format_timeline(read_log(ns.run))
+    return 0
+
+
+def cmd_skills(ns: argparse.Namespace) -> int:
+    from .bt.registry import all_skills, import_problems
+
+    skills = all_skills()
+    if ns.name:
+        cls = skills.get(ns.name)
+        if cls is None:
+            import difflib
+
+            close = difflib.get_close_matches(ns.name, skills, n=1)
+            hint = f" (did you mean '{close[0]}'?)" if close else ""
+            raise VtbtError(f"unknown skill '{ns.name}'{hint}")
+        print(_describe(cls))
+        return 0
+    width = max((len(n) for n in skills), default=4)
+    for name, cls in skills.items():
+        doc = (cls.__doc__ or "").strip().splitlines()[0] if cls.__doc__ else ""
+        ins = ",".join(cls.inputs) or "-"
+        outs = ",".join(cls.outputs) or "-"
+        print(f"{name:<{width}}  in: {ins:<24} out: {outs:<20} {doc}")
+    for mod, problem in import_problems().items():
+        print(f"warning: skill module {mod} failed to import: {problem}", file=sys.stderr)
+    return 0
+
+
+def _describe(cls: Any) -> str:
+    lines = [f"skill {cls.skill_name}  ({cls.__module__}.{cls.__qualname__})", ""]
+    lines += ["  " + ln.strip() for ln in (cls.__doc__ or "").strip().splitlines()]
+    lines.append("")
+    lines.append("params:" if cls.params else "params: none")
+    for k, p in cls.params.items():
+        lines.append(f"  {k:<20} {p.describe():<40} {p.doc}")
+    for title, ports in (("inputs", cls.inputs), ("outputs", cls.outputs)):
+        lines.append(f"{title}:" if ports else f"{title}: none")
+        for k, p in ports.items():
+            req = "required" if title == "inputs" and p.required else ("optional" if title == "inputs" else "")
+            lines.append(f"  {k:<20} {p.type:<10} {req:<9} {p.doc}")
+    return "\n".join(lines)
+
+
+def cmd_bench(ns: argparse.Namespace) -> int:
+    from .bench import tree as bench_tree
+
+    if ns.what == "tree":
+        return bench_tree.main(["--nodes", str(ns.nodes), "--ticks", str(ns.ticks)])
+    raise VtbtError(f"unknown benchmark {ns.what!r}")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(prog="vtbt", description="visual-tactile behaviour trees")
+    sub = ap.add_subparsers(dest="cmd", required=True)
+
+    p = sub.add_parser("validate", help="check tree files (or directories of them) without running anything")
+    p.add_argument("trees", nargs="+")
+    p.set_defaults(fn=cmd_validate)
+
+    p = sub.add_parser("show", help="draw a tree: ascii, dot, svg or png")
+    p.add_argument("tree")
+    p.add_argument("--format", default="ascii", choices=["ascii", "dot", "svg", "png"])
+    p.add_argument("-o", "--output", help="file to write (default: stdout for ascii/dot, TREE.svg/png)")
+    p.set_defaults(fn=cmd_show)
+
+    p = sub.add_parser("run", help="run a tree on a backend")
+    p.add_argument("tree")
+    p.add_argument("--backend", default="mujoco", help="mujoco (default), mock or wall")
+    p.add_argument("--scene", help="MJCF scene for the mujoco backend")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--rate", type=float, help="tick rate in Hz (default: the tree's tick_hz or 20)")
+    p.add_argument("--max-time", type=float, help="halt after this many robot-clock seconds")
+    p.add_argument("--record", metavar="DIR", help="write the run's log here (default runs/TREE-TIME/)")
+    p.add_argument("--set", action="append", metavar="KEY=VALUE", help="blackboard value before the first tick")
+    p.set_defaults(fn=cmd_run)
+
+    p = sub.add_parser("log", help="print a run's event log as a timeline")
+    p.add_argument("run", help="run directory or events.jsonl")
+    p.set_defaults(fn=cmd_log)
+
+    p = sub.add_parser("skills", help="list registered skills, or show one")
+    p.add_argument("name", nargs="?")
+    p.set_defaults(fn=cmd_skills)
+
+    p = sub.add_parser("bench", help="benchmarks that print figures")
+    p.add_argument("what", choices=["tree"])
+    p.add_argument("--nodes", type=int, default=1000)
+    p.add_argument("--ticks", type=int, default=200)
+    p.set_defaults(fn=cmd_bench)
+    return ap
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = build_parser()
+    ns = ap.parse_args(argv)
+    try:
+        return ns.fn(ns)
+    except TreeLoadError as e:
+        for d in e.diagnostics:
+            print(d, file=sys.stderr)
+        print(f"{len(e.diagnostics)} error(s); nothing was run", file=sys.stderr)
+        return 2
+    except VtbtError as e:
+        print(f"vtbt: error: {e}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("vtbt: interrupted", file=sys.stderr)
+        return 3
+    except BrokenPipeError:
+        return 0
+    except Exception as e:  # noqa: BLE001 - never a bare traceback for users
+        if os.environ.get("VTBT_DEBUG"):
+            raise
+        print(f"vtbt: internal error: {type(e).__name__}: {e} (set VTBT_DEBUG=1 for the traceback)", file=sys.stderr)
+        return 4
+
+
+if __name__ == "__main__":
+    sys.exit(main())
