@@ -153,7 +153,7 @@ def cmd_bench(ns: argparse.Namespace) -> int:
     from .bench import tree as bench_tree
 
     if ns.what == "tree":
-        return bench_tree.main(["--nodes", str(ns.nodes), "--ticks", str(ns.ticks)])
+        return bench_tree.main(["--nodes", str(ns.nodes), "--ticks", str(ns.ticks), "--repeats", str(ns.repeats)])
     raise VtbtError(f"unknown benchmark {ns.what!r}")
 
 
@@ -194,6 +194,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("what", choices=["tree"])
     p.add_argument("--nodes", type=int, default=1000)
     p.add_argument("--ticks", type=int, default=200)
+    p.add_argument("--repeats", type=int, default=7)
     p.set_defaults(fn=cmd_bench)
     return ap
 

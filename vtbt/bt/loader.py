@@ -435,11 +435,10 @@ class Loader:
             self.err(bmark, f"unknown skill '{body}'{_suggest(body, all_skills())} (see 'vtbt skills')", path)
             return
         node.skill = cls
-        params = v.get("params", LMap())
+        params = v.get("params") or yamlsrc.new_map(bmark.file)
         if not isinstance(params, LMap):
             self.err(v.vmark("params"), "params: is a mapping of name: value", path)
-            params = LMap()
-            params.mark, params.key_marks, params.value_marks = bmark, {}, {}
+            params = yamlsrc.new_map(bmark.file)
         for pname, val in params.items():
             spec = cls.params.get(pname)
             if spec is None:

@@ -16,6 +16,7 @@ from py_trees.common import Status
 
 RUNNING, INVALID, FAILURE = Status.RUNNING, Status.INVALID, Status.FAILURE
 _LABEL = {Status.SUCCESS: "SUCCESS", Status.FAILURE: "FAILURE", Status.RUNNING: "RUNNING", Status.INVALID: "HALTED"}
+_FROM = {**_LABEL, Status.INVALID: "IDLE"}
 
 
 class Observed:
@@ -65,7 +66,7 @@ class Monitor:
                 self.cause = (node._vt_path, reason)
             elif self.cause is not None:
                 reason = reason or f"because {self.cause[0]} failed"
-        self.pending.append((time.time(), node._vt_path, old, new, reason))
+        self.pending.append((time.time(), node, old, new, reason))
 
     def write(self, record: dict[str, Any]) -> None:
         if self.sink is None:
@@ -76,14 +77,22 @@ class Monitor:
     def flush(self) -> None:
         """Stamp this tick's transitions with the robot clock and write them out."""
         if self.pending:
-            sim = self.clock()
-            t0 = self.t0_wall
-            for wall, path, old, new, reason in self.pending:
-                rec = {"event": "status", "tick": self.tick, "sim_s": round(sim, 6), "wall_s": round(wall - t0, 6),
-                       "node": path, "from": _LABEL[old] if old is not INVALID else "IDLE", "to": _LABEL[new]}
-                if reason:
-                    rec["reason"] = reason
-                self.write(rec)
+            sim = round(self.clock(), 6)
+            t0, tick, sink = self.t0_wall, self.tick, self.sink
+            for wall, node, old, new, reason in self.pending:
+                if sink is None:
+                    rec = {"event": "status", "tick": tick, "sim_s": sim, "wall_s": round(wall - t0, 6),
+                           "node": node._vt_path, "from": _FROM[old], "to": _LABEL[new]}
+                    if reason:
+                        rec["reason"] = reason
+                    self.kept.append(rec)
+                    continue
+                pj = node.__dict__.get("_vt_path_json")
+                if pj is None:
+                    pj = node._vt_path_json = json.dumps(node._vt_path)
+                why = f', "reason": {json.dumps(reason)}' if reason else ""
+                sink.write(f'{{"event": "status", "tick": {tick}, "sim_s": {sim}, "wall_s": {wall - t0:.6f}, '
+                           f'"node": {pj}, "from": "{_FROM[old]}", "to": "{_LABEL[new]}"{why}}}\n')
             self.pending.clear()
         if self.sink is not None:
             self.sink.flush()

@@ -29,7 +29,7 @@ from py_trees.common import OneShotPolicy, ParallelPolicy, Status
 
 from .expr import Expr, ExprEvalError
 from .monitor import Observed
-from .skill import _STORAGE, RunContext
+from .skill import _STORAGE, Leaf, RunContext
 
 RUNNING, SUCCESS, FAILURE, INVALID = Status.RUNNING, Status.SUCCESS, Status.FAILURE, Status.INVALID
 
@@ -147,7 +147,7 @@ class RateLimit(Observed, decorators.Decorator):
         return self.decorated.status
 
 
-class Condition(Observed, Behaviour):
+class Condition(Leaf):
     """SUCCESS when the expression is true on the blackboard now, FAILURE otherwise."""
 
     def __init__(self, name: str, expr: Expr, keys: dict[str, Any]):
@@ -177,7 +177,7 @@ class Condition(Observed, Behaviour):
         return FAILURE
 
 
-class SetValues(Observed, Behaviour):
+class SetValues(Leaf):
     """Writes constants to blackboard keys, then SUCCESS. For seeding and resetting values."""
 
     def __init__(self, name: str, values: dict[str, Any]):

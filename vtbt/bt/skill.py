@@ -12,7 +12,7 @@ their ports; never a backend.
 from __future__ import annotations
 
 from types import MappingProxyType
-from typing import Any, ClassVar
+from typing import Any, ClassVar, Iterator
 
 import py_trees
 from py_trees.common import Status
@@ -22,7 +22,8 @@ from .monitor import Observed
 from .ports import Literal, Param, Port
 from .types import get_type
 
-_STORAGE = py_trees.blackboard.Blackboard.storage  # py_trees' own store: its tools see vtbt keys
+_STORAGE = py_trees.blackboard.Blackboard.storage
+_RUNNING, _INVALID = Status.RUNNING, Status.INVALID  # py_trees' own store: its tools see vtbt keys
 
 
 class RunContext:
@@ -33,7 +34,36 @@ class RunContext:
         self.robot = robot
 
 
-class Skill(Observed, py_trees.behaviour.Behaviour):
+class Leaf(Observed, py_trees.behaviour.Behaviour):
+    """A vtbt leaf: py_trees' lifecycle, with a leaner tick and a once-only terminate.
+
+    Same contract as ``Behaviour.tick``: ``initialise()`` when not RUNNING, ``update()``, and
+    ``stop()`` (hence ``terminate()``) on any non-RUNNING result. It skips py_trees' per-tick
+    debug-string formatting, which costs about as much as a simple leaf's whole update.
+    """
+
+    def tick(self) -> Iterator[py_trees.behaviour.Behaviour]:
+        if self._vt_status is not _RUNNING:
+            self.initialise()
+        new = self.update()
+        if new.__class__ is not Status:
+            raise TypeError(f"{self.name}: update() returned {new!r}, not a py_trees Status")
+        if new is not _RUNNING:
+            self.stop(new)
+        self.status = new
+        yield self
+
+    def stop(self, new_status: Status) -> None:
+        if new_status is _INVALID and self._vt_status is _INVALID:
+            return  # already stopped (py_trees' Parallel and decorators may stop a child twice)
+        self.terminate(new_status)
+        self.status = new_status
+
+    def initialise(self) -> None:
+        self.feedback_message = ""
+
+
+class Skill(Leaf):
     """Base of every registered skill. Subclasses declare ``params``, ``inputs`` and ``outputs``.
 
     SUCCESS/FAILURE/RUNNING mean what each skill's docstring says; a FAILURE carries its reason
@@ -108,11 +138,3 @@ class Skill(Observed, py_trees.behaviour.Behaviour):
         """The robot's clock: simulated seconds in MuJoCo, wall seconds on hardware."""
         return self.ctx.clock.now_s()
 
-    # -- py_trees plumbing -------------------------------------------------------------------
-    def stop(self, new_status: Status) -> None:
-        if new_status is Status.INVALID and self.status is Status.INVALID:
-            return  # already stopped (py_trees' Parallel may stop a child twice)
-        super().stop(new_status)
-
-    def initialise(self) -> None:
-        self.feedback_message = ""

@@ -1,24 +1,27 @@
-"""YAML with positions: safe loading (libyaml when present) that remembers where each value was.
+"""YAML with positions: safe loading (libyaml) that remembers where each value was.
 
-Tree validation must point at the line that is wrong, so the loader keeps a mark for every
-mapping key, mapping value and list item. Only the YAML safe schema is accepted: no Python tags.
+Tree validation must point at the line that is wrong, so the loader keeps a position for every
+mapping key, mapping value and list item. Values are built straight from libyaml's event stream
+(PyYAML's composer and constructor cost 5x more); scalars are resolved with PyYAML's own YAML 1.1
+rules, and only the safe schema is accepted: no Python tags.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import gc
+from typing import Any, NamedTuple
 
 import yaml
 from yaml.constructor import SafeConstructor
+from yaml.resolver import Resolver
 
-try:  # libyaml is ~10x faster and gives the same marks
+try:  # libyaml: ~6x faster than the pure-Python parser, same positions
     from yaml import CSafeLoader as _Loader
 except ImportError:  # pragma: no cover - PyYAML without libyaml
     from yaml import SafeLoader as _Loader  # type: ignore[assignment]
 
 
-@dataclass(frozen=True, slots=True)
-class Mark:
+class Mark(NamedTuple):
     """1-based position in a file."""
 
     file: str
@@ -29,22 +32,39 @@ class Mark:
 class LMap(dict):
     """A mapping that knows where it, each key and each value stand in the file."""
 
-    __slots__ = ("mark", "key_marks", "value_marks")
+    __slots__ = ("file", "pos", "key_pos", "value_pos")
+
+    @property
+    def mark(self) -> Mark:
+        return Mark(self.file, self.pos[0] + 1, self.pos[1] + 1)
 
     def kmark(self, key: str) -> Mark:
-        return self.key_marks.get(key, self.mark)
+        p = self.key_pos.get(key, self.pos)
+        return Mark(self.file, p[0] + 1, p[1] + 1)
 
     def vmark(self, key: str) -> Mark:
-        return self.value_marks.get(key, self.mark)
+        p = self.value_pos.get(key, self.pos)
+        return Mark(self.file, p[0] + 1, p[1] + 1)
 
 
 class LList(list):
     """A sequence that knows where it and each item stand in the file."""
 
-    __slots__ = ("mark", "item_marks")
+    __slots__ = ("file", "pos", "item_pos")
+
+    @property
+    def mark(self) -> Mark:
+        return Mark(self.file, self.pos[0] + 1, self.pos[1] + 1)
 
     def imark(self, i: int) -> Mark:
-        return self.item_marks[i] if i < len(self.item_marks) else self.mark
+        p = self.item_pos[i] if i < len(self.item_pos) else self.pos
+        return Mark(self.file, p[0] + 1, p[1] + 1)
+
+
+def new_map(file: str, pos: tuple[int, int] = (0, 0)) -> LMap:
+    m = LMap()
+    m.file, m.pos, m.key_pos, m.value_pos = file, pos, {}, {}
+    return m
 
 
 class YamlSyntaxError(Exception):
@@ -53,91 +73,149 @@ class YamlSyntaxError(Exception):
         super().__init__(message)
 
 
-_STR = "tag:yaml.org,2002:str"
-_INT = "tag:yaml.org,2002:int"
-_FLOAT = "tag:yaml.org,2002:float"
-_BOOL = "tag:yaml.org,2002:bool"
-_NULL = "tag:yaml.org,2002:null"
-_MAP = "tag:yaml.org,2002:map"
-_SEQ = "tag:yaml.org,2002:seq"
-_SAFE_SCALAR_TAGS = {_STR, _INT, _FLOAT, _BOOL, _NULL}
+_P = "tag:yaml.org,2002:"
+_RESOLVER = Resolver()
+_IMPLICIT_FIRST = set(Resolver.yaml_implicit_resolvers)
+_CONSTRUCT = SafeConstructor()
+_SAFE_TAGS = {_P + t for t in ("str", "int", "float", "bool", "null")}
+_QUOTED = ("'", '"')
+_E = yaml.events
+
+
+def _scalar(ev: Any, file: str) -> Any:
+    v = ev.value
+    tag = ev.tag
+    if tag is None or tag == "!":
+        if ev.style:  # quoted or block scalar: a string
+            return v
+        if v and v[0] not in _IMPLICIT_FIRST:
+            return v
+        tag = _RESOLVER.resolve(yaml.ScalarNode, v, ev.implicit)
+    elif tag not in _SAFE_TAGS:
+        m = ev.start_mark
+        raise YamlSyntaxError(Mark(file, m.line + 1, m.column + 1), f"YAML tag {tag!r} is not allowed (safe schema only)")
+    if tag == _P + "str":
+        return v
+    if tag == _P + "int":
+        try:
+            return int(v)
+        except ValueError:
+            return _CONSTRUCT.construct_yaml_int(yaml.ScalarNode(tag, v))
+    if tag == _P + "float":
+        try:
+            return float(v)
+        except ValueError:
+            return _CONSTRUCT.construct_yaml_float(yaml.ScalarNode(tag, v))
+    if tag == _P + "bool":
+        return v.lower() in ("true", "yes", "on")
+    if tag == _P + "null":
+        return None
+    m = ev.start_mark  # timestamps, binary...: not part of a tree
+    raise YamlSyntaxError(Mark(file, m.line + 1, m.column + 1), f"YAML value of type {tag!r} is not allowed")
 
 
 class _Builder:
-    def __init__(self, file: str):
+    def __init__(self, text: str, file: str):
         self.file = file
-        self.constructor = SafeConstructor()
+        self.parser = _Loader(text)
+        self.anchors: dict[str, Any] = {}
         self.duplicates: list[tuple[Mark, str]] = []
 
-    def mark(self, node: yaml.Node) -> Mark:
-        """Where the node's content starts (after the opening quote of a quoted scalar)."""
-        m = node.start_mark
-        quoted = isinstance(node, yaml.ScalarNode) and node.style in ("'", '"')
-        return Mark(self.file, m.line + 1, m.column + 1 + quoted)
+    def value(self, ev: Any) -> Any:
+        cls = ev.__class__
+        if cls is _E.ScalarEvent:
+            out = _scalar(ev, self.file)
+        elif cls is _E.MappingStartEvent:
+            out = self.mapping(ev)
+        elif cls is _E.SequenceStartEvent:
+            out = self.sequence(ev)
+        elif cls is _E.AliasEvent:
+            try:
+                return self.anchors[ev.anchor]
+            except KeyError:
+                m = ev.start_mark
+                raise YamlSyntaxError(Mark(self.file, m.line + 1, m.column + 1), f"unknown alias *{ev.anchor}") from None
+        else:  # pragma: no cover - libyaml guarantees the grammar
+            m = ev.start_mark
+            raise YamlSyntaxError(Mark(self.file, m.line + 1, m.column + 1), f"unexpected YAML event {cls.__name__}")
+        if ev.anchor is not None:
+            self.anchors[ev.anchor] = out
+        return out
 
-    def scalar(self, node: yaml.ScalarNode):
-        tag, v = node.tag, node.value
-        if tag == _STR:
-            return v
-        if tag == _NULL:
+    def mapping(self, start: Any) -> LMap:
+        if start.tag not in (None, "!", _P + "map"):
+            m = start.start_mark
+            raise YamlSyntaxError(Mark(self.file, m.line + 1, m.column + 1), f"YAML tag {start.tag!r} is not allowed")
+        sm = start.start_mark
+        out = new_map(self.file, (sm.line, sm.column))
+        kpos, vpos = out.key_pos, out.value_pos
+        get = self.parser.get_event
+        while True:
+            kev = get()
+            if kev.__class__ is _E.MappingEndEvent:
+                return out
+            km = kev.start_mark
+            if kev.__class__ is not _E.ScalarEvent:
+                raise YamlSyntaxError(Mark(self.file, km.line + 1, km.column + 1), "mapping keys must be plain words")
+            if kev.value == "<<" and not kev.style:
+                raise YamlSyntaxError(Mark(self.file, km.line + 1, km.column + 1),
+                                      "YAML merge keys ('<<') are not supported")
+            key = _scalar(kev, self.file)
+            key = key if isinstance(key, str) else str(key)
+            vev = get()
+            vm = vev.start_mark
+            val = self.value(vev)
+            if key in out:
+                self.duplicates.append((Mark(self.file, km.line + 1, km.column + 1),
+                                        f"duplicate key '{key}' (first at line {kpos[key][0] + 1})"))
+                continue
+            out[key] = val
+            kpos[key] = (km.line, km.column + (kev.style in _QUOTED))
+            vpos[key] = (vm.line, vm.column + (getattr(vev, "style", None) in _QUOTED))
+
+    def sequence(self, start: Any) -> LList:
+        if start.tag not in (None, "!", _P + "seq"):
+            m = start.start_mark
+            raise YamlSyntaxError(Mark(self.file, m.line + 1, m.column + 1), f"YAML tag {start.tag!r} is not allowed")
+        out = LList()
+        sm = start.start_mark
+        out.file, out.pos, out.item_pos = self.file, (sm.line, sm.column), []
+        get = self.parser.get_event
+        while True:
+            ev = get()
+            if ev.__class__ is _E.SequenceEndEvent:
+                return out
+            m = ev.start_mark
+            out.item_pos.append((m.line, m.column + (getattr(ev, "style", None) in _QUOTED)))
+            out.append(self.value(ev))
+
+    def document(self) -> Any:
+        get = self.parser.get_event
+        get()  # StreamStart
+        ev = get()
+        if ev.__class__ is _E.StreamEndEvent:
             return None
-        if tag == _BOOL:
-            return v.lower() in ("true", "yes", "on")
-        if tag == _INT:
-            try:
-                return int(v)
-            except ValueError:
-                return self.constructor.construct_yaml_int(node)
-        if tag == _FLOAT:
-            try:
-                return float(v)
-            except ValueError:
-                return self.constructor.construct_yaml_float(node)
-        if tag not in _SAFE_SCALAR_TAGS:
-            raise YamlSyntaxError(self.mark(node), f"YAML tag {tag!r} is not allowed (safe schema only)")
-        return self.constructor.construct_object(node)  # pragma: no cover
-
-    def build(self, node: yaml.Node):
-        if isinstance(node, yaml.ScalarNode):
-            return self.scalar(node)
-        if isinstance(node, yaml.SequenceNode):
-            if node.tag != _SEQ:
-                raise YamlSyntaxError(self.mark(node), f"YAML tag {node.tag!r} is not allowed")
-            out = LList(self.build(n) for n in node.value)
-            out.mark = self.mark(node)
-            out.item_marks = [self.mark(n) for n in node.value]
-            return out
-        if isinstance(node, yaml.MappingNode):
-            if node.tag != _MAP:
-                raise YamlSyntaxError(self.mark(node), f"YAML tag {node.tag!r} is not allowed")
-            out = LMap()
-            out.mark = self.mark(node)
-            out.key_marks, out.value_marks = {}, {}
-            for knode, vnode in node.value:
-                if not isinstance(knode, yaml.ScalarNode):
-                    raise YamlSyntaxError(self.mark(knode), "mapping keys must be plain scalars")
-                key = self.scalar(knode)
-                if knode.tag == "tag:yaml.org,2002:merge":
-                    raise YamlSyntaxError(self.mark(knode), "YAML merge keys ('<<') are not supported")
-                key = str(key) if not isinstance(key, str) else key
-                if key in out:
-                    self.duplicates.append((self.mark(knode), f"duplicate key {key!r} (first at line {out.key_marks[key].line})"))
-                    continue
-                out[key] = self.build(vnode)
-                out.key_marks[key] = self.mark(knode)
-                out.value_marks[key] = self.mark(vnode)
-            return out
-        raise YamlSyntaxError(self.mark(node), "unsupported YAML node")  # pragma: no cover
+        root = self.value(get())  # after DocumentStart
+        get()  # DocumentEnd
+        ev = get()
+        if ev.__class__ is not _E.StreamEndEvent:
+            m = ev.start_mark
+            raise YamlSyntaxError(Mark(self.file, m.line + 1, m.column + 1),
+                                  "more than one YAML document ('---'); a tree file holds one")
+        return root
 
 
-def load(text: str, file: str) -> tuple[object, list[tuple[Mark, str]]]:
+def load(text: str, file: str) -> tuple[Any, list[tuple[Mark, str]]]:
     """Parse one YAML document; returns (value, duplicate-key problems).
 
     Raises:
         YamlSyntaxError: on malformed YAML, with the position of the problem.
     """
+    b = _Builder(text, file)
+    gc_was_on = gc.isenabled()
+    gc.disable()  # thousands of small containers, no cycles: collection passes are pure cost here
     try:
-        node = yaml.compose(text, Loader=_Loader)
+        return b.document(), b.duplicates
     except yaml.MarkedYAMLError as e:
         m = e.problem_mark or e.context_mark
         mark = Mark(file, m.line + 1, m.column + 1) if m else Mark(file, 1, 1)
@@ -145,7 +223,7 @@ def load(text: str, file: str) -> tuple[object, list[tuple[Mark, str]]]:
         raise YamlSyntaxError(mark, f"YAML syntax: {msg}") from None
     except yaml.YAMLError as e:
         raise YamlSyntaxError(Mark(file, 1, 1), f"YAML: {e}") from None
-    if node is None:
-        return None, []
-    b = _Builder(file)
-    return b.build(node), b.duplicates
+    finally:
+        b.parser.dispose()
+        if gc_was_on:
+            gc.enable()
