@@ -527,7 +527,9 @@ class Loader:
         self.reads: dict[str, list[_Use]] = {}
         self.initial: dict[str, Any] = {}
         self.count = 0
-        scope = _Scope("", {})
+        self.include_marks: list[tuple[Mark, str]] = []  # the include node that entered each stack level
+        declared = {**tf.inputs, **tf.outputs}  # a root tree's ports keep their names and declared types
+        scope = _Scope("", {k: (f"/{k}", p.type, tf.port_marks[k]) for k, p in declared.items()})
         for k, port in tf.inputs.items():  # the root tree's inputs come from the caller
             if not port.required:
                 self.initial[f"/{k}"] = port.default
@@ -621,9 +623,14 @@ class Loader:
 
     def _wire_include(self, raw: RawNode, p: Planned, scope: _Scope, stack: list[str]) -> Planned:
         path = p.path
+        if not raw.include:  # the include itself was already reported (not found, bad value)
+            return p
         if raw.include in stack:
-            chain = " -> ".join(_display(s) for s in stack[stack.index(raw.include):] + [raw.include])
-            self.err(raw.mark, f"include cycle: {chain}", path)
+            i = stack.index(raw.include)
+            chain = " -> ".join(_display(s) for s in stack[i:] + [raw.include])
+            # report it where the cycle is entered: the include in the first file of the loop
+            mark, where = self.include_marks[i] if i < len(self.include_marks) else (raw.mark, path)
+            self.err(mark, f"include cycle: {chain}", where)
             return p
         sub = self.parse_file(raw.include)
         if sub.root is None or not sub.ok:
@@ -631,6 +638,7 @@ class Loader:
                 self.err(raw.mark, f"included tree {sub.path} has no root", path)
             return p
         remap: dict[str, tuple[Any, str, Mark]] = {}
+        inner_ns = f"{scope.ns}/{raw.name}"
         v_inputs = {k: val for k, val in raw.inputs.items()}
         for port, (b, mark) in v_inputs.items():
             decl = sub.inputs.get(port)
@@ -654,6 +662,9 @@ class Loader:
                 continue
             if decl.required:
                 self.err(raw.mark, f"required input '{port}' ({decl.type}) of tree '{sub.name}' is not wired", path)
+                placeholder = f"{inner_ns}/{port}"  # reported once here, not again at every reader inside
+                self._write(placeholder, _Use(decl.type, None, raw.mark, path, f"input '{port}' (unwired)"))
+                remap[port] = (placeholder, decl.type, sub.port_marks[port])
             else:
                 remap[port] = (Literal(decl.default), decl.type, sub.port_marks[port])
         for port, (b, mark) in raw.outputs.items():
@@ -670,9 +681,13 @@ class Loader:
             self._declared_check(scope, b, decl.type, mark, path, reading=False)
             self._write(full, _Use(decl.type, None, mark, path, f"output '{port}' of tree '{sub.name}'"))
             remap[port] = (full, decl.type, sub.port_marks[port])
-        inner = _Scope(f"{scope.ns}/{raw.name}", remap)
+        for port, decl in sub.outputs.items():  # unwired outputs stay private but keep their declared type
+            remap.setdefault(port, (f"{inner_ns}/{port}", decl.type, sub.port_marks[port]))
+        inner = _Scope(inner_ns, remap)
         self._seed_blackboard(sub, inner)
+        self.include_marks.append((raw.mark, path))
         child = self._wire_node(sub.root, sub, inner, path, stack + [raw.include])
+        self.include_marks.pop()
         p.children.append(child)
         p.file = sub.path
         return p

@@ -29,9 +29,10 @@ _RUNNING, _INVALID = Status.RUNNING, Status.INVALID  # py_trees' own store: its 
 class RunContext:
     """What the runner gives every node of one tree: the robot's clock and its parts."""
 
-    def __init__(self, clock: Any = None, robot: Any = None):
+    def __init__(self, clock: Any = None, robot: Any = None, log: Any = None):
         self.clock = clock  # has now_s(); owned by the backend
         self.robot = robot
+        self.log = log or (lambda record: None)  # writes one record into the run's event log
 
 
 class Leaf(Observed, py_trees.behaviour.Behaviour):

@@ -145,7 +145,7 @@ class _Builder:
     def mapping(self, start: Any) -> LMap:
         if start.tag not in (None, "!", _P + "map"):
             m = start.start_mark
-            raise YamlSyntaxError(Mark(self.file, m.line + 1, m.column + 1), f"YAML tag {start.tag!r} is not allowed")
+            raise YamlSyntaxError(Mark(self.file, m.line + 1, m.column + 1), f"YAML tag {start.tag!r} is not allowed (safe schema only)")
         sm = start.start_mark
         out = new_map(self.file, (sm.line, sm.column))
         kpos, vpos = out.key_pos, out.value_pos
@@ -176,7 +176,7 @@ class _Builder:
     def sequence(self, start: Any) -> LList:
         if start.tag not in (None, "!", _P + "seq"):
             m = start.start_mark
-            raise YamlSyntaxError(Mark(self.file, m.line + 1, m.column + 1), f"YAML tag {start.tag!r} is not allowed")
+            raise YamlSyntaxError(Mark(self.file, m.line + 1, m.column + 1), f"YAML tag {start.tag!r} is not allowed (safe schema only)")
         out = LList()
         sm = start.start_mark
         out.file, out.pos, out.item_pos = self.file, (sm.line, sm.column), []

@@ -129,7 +129,7 @@ def run(
     root = None
     try:
         backend.start(seed)
-        ctx = RunContext(clock=backend.clock, robot=backend.robot)
+        ctx = RunContext(clock=backend.clock, robot=backend.robot, log=monitor.write)
         root = tree.build(ctx)
         bt = py_trees.trees.BehaviourTree(root)
         if log_events:
@@ -236,6 +236,10 @@ def format_timeline(events: list[dict[str, Any]], out: IO[str] = sys.stdout) -> 
             out.write(f"{ev['sim_s']:9.3f} {ev['wall_s']:9.3f}  {ev['to']:<8} {ev['node']}{why}\n")
         elif kind == "error":
             out.write(f"{ev.get('sim_s', 0):9.3f} {'':9}  {'ERROR':<8} {ev.get('node')}  -- {ev.get('reason')}\n")
+        elif kind == "log":
+            val = f" = {ev['value']!r}" if "value" in ev else ""
+            out.write(f"{ev.get('sim_s', 0):9.3f} {'':9}  {ev.get('level', 'info').upper():<8} {ev.get('node')}: "
+                      f"{ev.get('message')}{val}\n")
         elif kind == "summary":
             line = f"=> {ev['status']} after {ev['ticks']} ticks, {ev['sim_s']:.3f} s robot time, {ev['wall_s']:.3f} s wall"
             if ev.get("failed_node"):

@@ -1,0 +1,5 @@
+# expect: 5:16: include 'subtrees/nope.yaml' not found
+tree: missing_include
+root:
+  sequence:
+    - include: subtrees/nope.yaml

@@ -1,0 +1,3 @@
+# expect: 2:1: missing 'root:'
+tree: rootless
+description: forgot the root
