@@ -19,18 +19,21 @@ _CODES = {"R": Status.RUNNING, "S": Status.SUCCESS, "F": Status.FAILURE}
 class Scripted(Skill):
     """Returns the statuses of ``script`` (R/S/F letters), one per tick, then repeats the last."""
 
-    params = {"script": Param("str", "S", "statuses, one letter per tick of an activation")}
+    params = {"script": Param("str", "S", "statuses, one letter per tick of an activation"),
+              "across": Param("bool", False, "continue the script across activations instead of restarting")}
+    _pos: dict[str, int] = {}
     outputs = {"ticks": Port("int", "ticks of the current activation")}
 
     def initialise(self) -> None:
         super().initialise()
-        self.i = 0
+        self.i = self._pos.get(self.name, 0) if self.p["across"] else 0
         CALLS[self.name].append("init")
 
     def update(self) -> Status:
         s = self.p["script"]
         code = s[min(self.i, len(s) - 1)]
         self.i += 1
+        self._pos[self.name] = self.i
         CALLS[self.name].append("update:" + code)
         self.write("ticks", self.i)
         if code == "F":
@@ -52,5 +55,6 @@ class Raises(Skill):
 @pytest.fixture(autouse=True)
 def _clear_calls():
     CALLS.clear()
+    Scripted._pos.clear()
     yield
     CALLS.clear()

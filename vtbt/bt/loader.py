@@ -42,7 +42,7 @@ from . import nodes, yamlsrc
 from .expr import Expr, ExprError, compile_expr
 from .ports import Literal, Param, Port, parse_ref
 from .registry import get_skill
-from .skill import RunContext, Skill
+from .skill import _STORAGE, RunContext, Skill
 from .types import compatible, get_type, known_types
 from .yamlsrc import LList, LMap, Mark
 
@@ -174,9 +174,15 @@ class LoadedTree:
     def tick_hz(self) -> float | None:
         return self.file.tick_hz
 
-    def build(self, ctx: RunContext | None = None) -> Any:
-        """Make the py_trees behaviours; ``ctx`` is shared by every node (clock, robot)."""
+    def build(self, ctx: RunContext | None = None, seed_blackboard: bool = True) -> Any:
+        """Make the py_trees behaviours; ``ctx`` is shared by every node (clock, robot).
+
+        With ``seed_blackboard`` the trees' ``blackboard:`` values are written to py_trees'
+        blackboard, so the result can be ticked by plain py_trees too.
+        """
         ctx = ctx or RunContext()
+        if seed_blackboard:
+            _STORAGE.update(self.initial)
         return _build(self.plan, ctx)
 
 

@@ -125,6 +125,7 @@ def run(
         sink = open(log_path, "w", encoding="utf-8", buffering=1 << 16)
     monitor = Monitor(sink, lambda: backend.clock.now_s())
     status, failed, reason = "HALTED", "", ""
+    ticks = 0
     wall0 = time.monotonic()
     root = None
     try:
@@ -146,6 +147,7 @@ def run(
         with _signals(stop):
             while True:
                 try:
+                    ticks += 1
                     bt.tick()
                 except Exception as e:  # noqa: BLE001 - halt safely, report the node
                     failed = _culprit(e.__traceback__)
@@ -165,7 +167,7 @@ def run(
                 if stop.signal:
                     reason = f"interrupted by {stop.signal}"
                     break
-                if max_ticks is not None and monitor.tick >= max_ticks:
+                if max_ticks is not None and ticks >= max_ticks:
                     reason = f"tick limit {max_ticks} reached"
                     break
                 if max_time_s is not None and backend.clock.now_s() + period > max_time_s + 1e-9:
@@ -177,7 +179,7 @@ def run(
     finally:
         with contextlib.suppress(Exception):
             backend.stop_motion()
-        summary = {"event": "summary", "status": status, "ticks": monitor.tick,
+        summary = {"event": "summary", "status": status, "ticks": ticks,
                    "sim_s": round(backend.clock.now_s(), 6), "wall_s": round(time.monotonic() - wall0, 6)}
         if failed:
             summary["failed_node"] = failed
@@ -188,7 +190,7 @@ def run(
             sink.close()
         with contextlib.suppress(Exception):
             backend.close()
-    return RunResult(status=status, ticks=monitor.tick, sim_s=summary["sim_s"], wall_s=summary["wall_s"],
+    return RunResult(status=status, ticks=ticks, sim_s=summary["sim_s"], wall_s=summary["wall_s"],
                      failed_node=failed, reason=reason, log_path=log_path, events=monitor.events(),
                      blackboard=dict(_STORAGE), root=root)
 

@@ -1,0 +1,29 @@
+"""Fast version of `vtbt bench tree`: it runs and prints every figure (no speed asserted)."""
+
+from __future__ import annotations
+
+from vtbt.bench import tree as bench
+
+
+def test_bench_prints_all_figures(capsys, monkeypatch):
+    monkeypatch.setattr(bench, "compare", _small(bench.compare))
+    assert bench.main(["--nodes", "100", "--ticks", "10", "--repeats", "1"]) == 0
+    out = capsys.readouterr().out
+    assert "ratio" in out and "load + validate" in out and "SnapshotVisitor" in out
+
+
+def _small(compare):
+    def run(kinds, nodes, use_ports, ticks, repeats, logdir):
+        return compare(kinds, min(nodes, 120), use_ports, min(ticks, 10), 1, logdir)
+    return run
+
+
+def test_bench_trees_match_in_shape():
+    from vtbt.bt.loader import load_tree
+    import tempfile, os
+    with tempfile.TemporaryDirectory() as d:
+        p = os.path.join(d, "t.yaml")
+        open(p, "w").write(bench.tree_yaml(300, True))
+        ours = sum(1 for _ in load_tree(p).build().iterate())
+    bare = sum(1 for _ in bench.bare_tree(300, True).iterate())
+    assert ours == bare

@@ -1,0 +1,83 @@
+"""The vtbt command as a user types it: clear messages, exit statuses, no tracebacks."""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).parent.parent
+
+
+def vtbt(*args, cwd=ROOT):
+    p = subprocess.run([sys.executable, "-m", "vtbt.cli", *args], cwd=cwd, capture_output=True, text=True,
+                       timeout=300, env={**__import__("os").environ, "MUJOCO_GL": "egl"})
+    assert "Traceback" not in p.stdout + p.stderr, p.stdout + p.stderr
+    return p
+
+
+def test_skills_palette_and_one_skill():
+    p = vtbt("skills")
+    assert p.returncode == 0
+    for name in ("wait", "log", "increment", "copy_value"):
+        assert name in p.stdout
+    p = vtbt("skills", "wait")
+    assert "duration_s" in p.stdout and "float" in p.stdout and "waited_s" in p.stdout
+    p = vtbt("skills", "wiat")
+    assert p.returncode == 2 and "did you mean 'wait'" in p.stderr
+
+
+def test_run_demo_on_mujoco_and_read_its_log(tmp_path):
+    p = vtbt("run", "trees/demo.yaml", "--record", str(tmp_path / "r"))
+    assert p.returncode == 0, p.stdout + p.stderr
+    assert p.stdout.startswith("SUCCESS")
+    p = vtbt("log", str(tmp_path / "r"))
+    assert p.returncode == 0
+    assert "timed out after 0.4 s" in p.stdout and "=> SUCCESS" in p.stdout
+
+
+def test_run_reports_validation_errors_and_runs_nothing(tmp_path):
+    p = vtbt("run", "tests/malformed/40_several_errors.yaml", "--record", str(tmp_path / "r"))
+    assert p.returncode == 2
+    assert "tests/malformed/40_several_errors.yaml:7:14" in p.stderr and "nothing was run" in p.stderr
+    assert not (tmp_path / "r").exists()
+
+
+def test_failure_exit_status_and_reason(tmp_path):
+    (tmp_path / "t.yaml").write_text('tree: t\nblackboard: {n: 3}\nroot: {condition: "{n} < 2"}\n')
+    p = vtbt("run", str(tmp_path / "t.yaml"), "--backend", "mock", "--record", str(tmp_path / "r"))
+    assert p.returncode == 1
+    assert "failed: t/condition: condition '{n} < 2' was false (n=3)" in p.stdout
+
+
+def test_set_and_bad_arguments(tmp_path):
+    (tmp_path / "t.yaml").write_text('tree: t\nports: {inputs: {n: int}}\nroot: {condition: "{n} < 2"}\n')
+    p = vtbt("run", str(tmp_path / "t.yaml"), "--backend", "mock", "--set", "n=1", "--record", str(tmp_path / "r"))
+    assert p.returncode == 0
+    p = vtbt("run", str(tmp_path / "t.yaml"), "--backend", "mock", "--record", str(tmp_path / "r2"))
+    assert p.returncode == 2 and "needs input(s) n" in p.stderr
+    p = vtbt("run", str(tmp_path / "t.yaml"), "--backend", "nope")
+    assert p.returncode == 2 and "unknown backend 'nope'" in p.stderr
+    p = vtbt("validate", "no/such/dir")
+    assert p.returncode == 2 and "no such file" in p.stderr
+    p = vtbt("log", str(tmp_path / "missing"))
+    assert p.returncode == 2 and "no event log" in p.stderr
+
+
+def test_show_ascii_and_dot():
+    p = vtbt("show", "trees/demo.yaml")
+    assert p.returncode == 0 and "[?] quick_or_patient (fallback)" in p.stdout
+    p = vtbt("show", "trees/demo.yaml", "--format", "dot")
+    assert p.stdout.startswith('digraph "demo"') and "->" in p.stdout
+
+
+@pytest.mark.skipif(shutil.which("dot") is None, reason="Graphviz 'dot' not installed")
+def test_show_svg_and_png(tmp_path):
+    p = vtbt("show", "trees/demo.yaml", "--format", "svg", "-o", str(tmp_path / "demo.svg"))
+    assert p.returncode == 0 and (tmp_path / "demo.svg").read_text().lstrip().startswith("<?xml")
+    p = vtbt("show", "trees/demo.yaml", "--format", "png", "-o", str(tmp_path / "demo.png"))
+    assert (tmp_path / "demo.png").read_bytes()[:4] == b"\x89PNG"
+    assert list(tmp_path.glob(".vtbt-*")) == []  # no temporary left behind
