@@ -115,6 +115,16 @@ def cmd_skills(ns: argparse.Namespace) -> int:
     skills = all_skills()
     if ns.name:
         cls = skills.get(ns.name)
+        trees = _tree_skills() if cls is None else {}
+        if ns.name in trees:
+            path, tf = trees[ns.name]
+            print(f"tree {tf.name}  ({path})\n\n  {tf.description}\n")
+            for title, ports in (("inputs", tf.inputs), ("outputs", tf.outputs)):
+                print(f"{title}:" if ports else f"{title}: none")
+                for k, p in ports.items():
+                    extra = "" if title == "outputs" else ("required" if p.required else f"default {p.default!r}")
+                    print(f"  {k:<20} {p.type:<10} {extra:<14} {p.doc}")
+            return 0
         if cls is None:
             import difflib
 
@@ -129,9 +139,33 @@ def cmd_skills(ns: argparse.Namespace) -> int:
         ins = ",".join(cls.inputs) or "-"
         outs = ",".join(cls.outputs) or "-"
         print(f"{name:<{width}}  in: {ins:<24} out: {outs:<20} {doc}")
+    trees = _tree_skills()
+    if trees:
+        print("\ntrees usable as skills (skill: NAME, or include: FILE):")
+        for name, (path, tf) in trees.items():
+            ins = ",".join(tf.inputs) or "-"
+            outs = ",".join(tf.outputs) or "-"
+            print(f"{name:<{width}}  in: {ins:<24} out: {outs:<20} {path}")
     for mod, problem in import_problems().items():
         print(f"warning: skill module {mod} failed to import: {problem}", file=sys.stderr)
     return 0
+
+
+def _tree_skills() -> dict[str, Any]:
+    """Trees under ./trees that declare ports: the palette's tree entries."""
+    from .bt.loader import Loader
+
+    out: dict[str, Any] = {}
+    if not os.path.isdir("trees"):
+        return out
+    for f in sorted(Path("trees").rglob("*.yaml")):
+        head = f.read_text(encoding="utf-8", errors="replace")
+        if "\nports:" not in "\n" + head:
+            continue
+        tf = Loader().parse_file(str(f))
+        if tf.ok and (tf.inputs or tf.outputs):
+            out[tf.name] = (str(f), tf)
+    return out
 
 
 def _describe(cls: Any) -> str:

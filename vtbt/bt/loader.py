@@ -31,6 +31,7 @@ A tree file::
 from __future__ import annotations
 
 import difflib
+import gc
 import os
 import re
 from dataclasses import dataclass, field
@@ -68,6 +69,7 @@ DECORATORS: dict[str, dict[str, Param]] = {
 }
 LEAVES = ("skill", "condition", "set", "include")
 KINDS = tuple(COMPOSITES) + tuple(DECORATORS) + LEAVES
+_KINDS = frozenset(KINDS)
 _COMMON = {"name"}
 _FIELDS: dict[str, set[str]] = {
     **{k: _COMMON for k in COMPOSITES},
@@ -320,13 +322,13 @@ class Loader:
 
     def _parse_node(self, v: Any, mark: Mark, tf: TreeFile, abspath: str, names: dict[str, Mark], parent: str) -> RawNode | None:
         tf.node_count += 1
-        if isinstance(v, str) and v in KINDS:
+        if isinstance(v, str) and v in _KINDS:
             self.err(mark, f"'{v}' needs a value: write '{v}: ...'", parent)
             return None
         if not isinstance(v, LMap):
             self.err(mark, f"a node is a mapping with one of: {', '.join(KINDS)}", parent)
             return None
-        kinds = [k for k in v if k in KINDS]
+        kinds = [k for k in v if k in _KINDS]
         if not kinds:
             unknown = next((k for k in v if k not in _COMMON), None)
             hint = _suggest(unknown, KINDS) if unknown else ""
@@ -526,6 +528,16 @@ class Loader:
 
     # -- pass 2: wire --------------------------------------------------------------------------
     def wire(self, root_path: str) -> LoadedTree | None:
+        """Parse ``root_path`` and its includes and bind every port; problems go to ``diags``."""
+        gc_was_on = gc.isenabled()
+        gc.disable()  # a tree is thousands of small acyclic objects: collector passes are pure cost
+        try:
+            return self._wire(root_path)
+        finally:
+            if gc_was_on:
+                gc.enable()
+
+    def _wire(self, root_path: str) -> LoadedTree | None:
         tf = self.parse_file(root_path)
         if tf.root is None:
             return None

@@ -80,6 +80,7 @@ _CONSTRUCT = SafeConstructor()
 _SAFE_TAGS = {_P + t for t in ("str", "int", "float", "bool", "null")}
 _QUOTED = ("'", '"')
 _E = yaml.events
+_SCALAR = _E.ScalarEvent
 
 
 def _scalar(ev: Any, file: str) -> Any:
@@ -160,11 +161,19 @@ class _Builder:
             if kev.value == "<<" and not kev.style:
                 raise YamlSyntaxError(Mark(self.file, km.line + 1, km.column + 1),
                                       "YAML merge keys ('<<') are not supported")
-            key = _scalar(kev, self.file)
-            key = key if isinstance(key, str) else str(key)
+            kv = kev.value
+            if kev.tag is None and kv and (kev.style or kv[0] not in _IMPLICIT_FIRST):
+                key = kv  # fast path: a plain word
+            else:
+                key = _scalar(kev, self.file)
+                key = key if isinstance(key, str) else str(key)
             vev = get()
             vm = vev.start_mark
-            val = self.value(vev)
+            if vev.__class__ is _SCALAR and vev.anchor is None and vev.tag is None and vev.value and (
+                    vev.style or vev.value[0] not in _IMPLICIT_FIRST):
+                val = vev.value
+            else:
+                val = self.value(vev)
             if key in out:
                 self.duplicates.append((Mark(self.file, km.line + 1, km.column + 1),
                                         f"duplicate key '{key}' (first at line {kpos[key][0] + 1})"))

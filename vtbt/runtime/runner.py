@@ -175,6 +175,9 @@ def run(
                     break
                 backend.advance(period)
         if status in ("HALTED", "ERROR"):
+            running = [n._vt_path for n in root.iterate() if n.status is Status.RUNNING and not n.children]
+            if running and status == "HALTED":
+                reason = f"{reason}; halted while running {', '.join(running)}"
             _halt(root, monitor)
     finally:
         with contextlib.suppress(Exception):
