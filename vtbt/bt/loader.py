@@ -197,7 +197,8 @@ class Loader:
         self.provided = {k if k.startswith("/") else "/" + k for k in (provided or set())}
 
     # -- helpers ------------------------------------------------------------------------------
-    def err(self, mark: Mark, msg: str, node: str = "") -> None:
+    def err(self, mark: Any, msg: str, node: str = "") -> None:
+        mark = _res(mark)
         self.diags.append(Diagnostic(mark.file, mark.line, mark.column, msg, node))
 
     # -- pass 1: parse -------------------------------------------------------------------------
@@ -326,7 +327,7 @@ class Loader:
             self.err(mark, f"'{v}' needs a value: write '{v}: ...'", parent)
             return None
         if not isinstance(v, LMap):
-            self.err(mark, f"a node is a mapping with one of: {', '.join(KINDS)}", parent)
+            self.err(getattr(v, "mark", mark), f"a node is a mapping with one of: {', '.join(KINDS)}", parent)
             return None
         kinds = [k for k in v if k in _KINDS]
         if not kinds:
@@ -340,7 +341,7 @@ class Loader:
                      "(put them in a sequence list)", parent)
             return None
         kind = kinds[0]
-        nmark = v.kmark(kind)
+        nmark = (v, kind, "k")  # positions are resolved only if an error needs them
         raw_name = v.get("name")
         explicit = raw_name is not None
         if explicit and (not isinstance(raw_name, str) or not _NAME.match(raw_name)):
@@ -362,7 +363,7 @@ class Loader:
             if k != kind and k not in _FIELDS[kind]:
                 self.err(v.kmark(k), f"unknown field '{k}' for {kind}{_suggest(k, _FIELDS[kind] - {'name'})}", path)
         node = RawNode(kind=kind, name=name, explicit_name=explicit, mark=nmark)
-        body, bmark = v[kind], v.vmark(kind)
+        body, bmark = v[kind], (v, kind, "v")
 
         if kind in COMPOSITES:
             if not isinstance(body, LList):
@@ -408,7 +409,7 @@ class Loader:
                     node.expr = compile_expr(body)
                     node.expr_mark = bmark
                 except ExprError as e:
-                    self.err(_offset(bmark, body, e.offset), f"condition: {e.message}", path)
+                    self.err(_offset(_res(bmark), body, e.offset), f"condition: {e.message}", path)
         elif kind == "set":
             if not isinstance(body, LMap) or not body:
                 self.err(bmark, "set: takes a mapping of key: value, e.g. set: {attempts: 0}", path)
@@ -430,7 +431,7 @@ class Loader:
             return
         cls = get_skill(body)
         if cls is None:
-            tree = _find_tree_skill(body, bmark.file)
+            tree = _find_tree_skill(body, v.file)
             if tree is not None:  # a tree used as a skill
                 node.kind = "include"
                 node.include = tree
@@ -443,10 +444,10 @@ class Loader:
             self.err(bmark, f"unknown skill '{body}'{_suggest(body, all_skills())} (see 'vtbt skills')", path)
             return
         node.skill = cls
-        params = v.get("params") or yamlsrc.new_map(bmark.file)
+        params = v.get("params") or yamlsrc.new_map(v.file)
         if not isinstance(params, LMap):
             self.err(v.vmark("params"), "params: is a mapping of name: value", path)
-            params = yamlsrc.new_map(bmark.file)
+            params = yamlsrc.new_map(v.file)
         for pname, val in params.items():
             spec = cls.params.get(pname)
             if spec is None:
@@ -497,7 +498,7 @@ class Loader:
                         self.err(m.vmark(port), f"output '{port}' must name a blackboard key like \"{{{port}}}\", "
                                  f"got {val!r}", path)
                         continue
-                    node.outputs[port] = (ref, m.vmark(port))
+                    node.outputs[port] = (ref, (m, port, "v"))
                 else:
                     if isinstance(val, str) and "{" in val and ref is None:
                         self.err(m.vmark(port), f"input '{port}': {val!r} is not a key reference; write "
@@ -508,7 +509,7 @@ class Loader:
                         if not t.check(val):
                             self.err(m.vmark(port), f"input '{port}' expects {t.name} ({t.doc}), got {val!r}", path)
                             continue
-                    node.inputs[port] = (ref if ref is not None else Literal(val), m.vmark(port))
+                    node.inputs[port] = (ref if ref is not None else Literal(val), (m, port, "v"))
         if cls is not None:
             for port, spec in cls.inputs.items():
                 if spec.required and port not in node.inputs and port not in (v.get("inputs") or {}):
@@ -618,7 +619,7 @@ class Loader:
                 full = scope.resolve(ref)
                 p.refs[ref] = full if isinstance(full, Literal) else full
                 if not isinstance(full, Literal):
-                    self._read(full, _Use("any", None, _offset(raw.expr_mark, raw.expr.source, off), path,
+                    self._read(full, _Use("any", None, _offset(_res(raw.expr_mark), raw.expr.source, off), path,
                                           f"condition '{raw.expr.source}'"))
         for key, (val, mark) in raw.values.items():
             full = scope.resolve(key)
@@ -724,17 +725,27 @@ class Loader:
                 for w in writers:
                     if w.type is None:
                         if r.type not in (None, "any") and not get_type(r.type).check(w.value):
-                            self.err(r.mark, f"{r.what} reads {key} as {r.type}, but {w.what} at line {w.mark.line} "
+                            self.err(r.mark, f"{r.what} reads {key} as {r.type}, but {w.what} at line {_res(w.mark).line} "
                                      f"sets it to {w.value!r}", r.node)
                     elif r.type is not None and not compatible(w.type, r.type):
+                        wm = _res(w.mark)
                         self.err(r.mark, f"port type clash on {key}: {r.what} reads {r.type}, but {w.what} "
-                                 f"({w.mark.file}:{w.mark.line}) writes {w.type}", r.node)
+                                 f"({wm.file}:{wm.line}) writes {w.type}", r.node)
         for key, writers in self.writes.items():
             typed = [w for w in writers if w.type not in (None, "any")]
             for w in typed[1:]:
                 if not (compatible(w.type, typed[0].type) or compatible(typed[0].type, w.type)):
+                    first = _res(typed[0].mark)
                     self.err(w.mark, f"port type clash on {key}: {w.what} writes {w.type}, but {typed[0].what} "
-                             f"({typed[0].mark.file}:{typed[0].mark.line}) writes {typed[0].type}", w.node)
+                             f"({first.file}:{first.line}) writes {typed[0].type}", w.node)
+
+
+def _res(mark: Any) -> Mark:
+    """A position: given as a Mark, or lazily as (mapping, key, "k" | "v")."""
+    if mark.__class__ is tuple:
+        src, key, which = mark
+        return src.kmark(key) if which == "k" else src.vmark(key)
+    return mark
 
 
 def _repath(p: Planned, path: str) -> None:

@@ -39,12 +39,12 @@ class LMap(dict):
         return Mark(self.file, self.pos[0] + 1, self.pos[1] + 1)
 
     def kmark(self, key: str) -> Mark:
-        p = self.key_pos.get(key, self.pos)
-        return Mark(self.file, p[0] + 1, p[1] + 1)
+        ev = self.key_pos.get(key)
+        return self.mark if ev is None else _event_mark(self.file, ev)
 
     def vmark(self, key: str) -> Mark:
-        p = self.value_pos.get(key, self.pos)
-        return Mark(self.file, p[0] + 1, p[1] + 1)
+        ev = self.value_pos.get(key)
+        return self.mark if ev is None else _event_mark(self.file, ev)
 
 
 class LList(list):
@@ -57,8 +57,13 @@ class LList(list):
         return Mark(self.file, self.pos[0] + 1, self.pos[1] + 1)
 
     def imark(self, i: int) -> Mark:
-        p = self.item_pos[i] if i < len(self.item_pos) else self.pos
-        return Mark(self.file, p[0] + 1, p[1] + 1)
+        return _event_mark(self.file, self.item_pos[i]) if i < len(self.item_pos) else self.mark
+
+
+def _event_mark(file: str, ev: Any) -> Mark:
+    """Where an event's content starts (after the opening quote of a quoted scalar)."""
+    m = ev.start_mark
+    return Mark(file, m.line + 1, m.column + 1 + (getattr(ev, "style", None) in ("'", '"')))
 
 
 def new_map(file: str, pos: tuple[int, int] = (0, 0)) -> LMap:
@@ -168,7 +173,6 @@ class _Builder:
                 key = _scalar(kev, self.file)
                 key = key if isinstance(key, str) else str(key)
             vev = get()
-            vm = vev.start_mark
             if vev.__class__ is _SCALAR and vev.anchor is None and vev.tag is None and vev.value and (
                     vev.style or vev.value[0] not in _IMPLICIT_FIRST):
                 val = vev.value
@@ -176,11 +180,11 @@ class _Builder:
                 val = self.value(vev)
             if key in out:
                 self.duplicates.append((Mark(self.file, km.line + 1, km.column + 1),
-                                        f"duplicate key '{key}' (first at line {kpos[key][0] + 1})"))
+                                        f"duplicate key '{key}' (first at line {kpos[key].start_mark.line + 1})"))
                 continue
             out[key] = val
-            kpos[key] = (km.line, km.column + (kev.style in _QUOTED))
-            vpos[key] = (vm.line, vm.column + (getattr(vev, "style", None) in _QUOTED))
+            kpos[key] = kev  # positions are read from the events only when an error needs them
+            vpos[key] = vev
 
     def sequence(self, start: Any) -> LList:
         if start.tag not in (None, "!", _P + "seq"):
@@ -194,8 +198,7 @@ class _Builder:
             ev = get()
             if ev.__class__ is _E.SequenceEndEvent:
                 return out
-            m = ev.start_mark
-            out.item_pos.append((m.line, m.column + (getattr(ev, "style", None) in _QUOTED)))
+            out.item_pos.append(ev)
             out.append(self.value(ev))
 
     def document(self) -> Any:
