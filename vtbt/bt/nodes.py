@@ -29,7 +29,7 @@ from py_trees.common import OneShotPolicy, ParallelPolicy, Status
 
 from .expr import Expr, ExprEvalError
 from .monitor import Observed
-from .skill import _STORAGE, Leaf, RunContext
+from .skill import _STORAGE, Leaf, RunContext, value_of
 
 RUNNING, SUCCESS, FAILURE, INVALID = Status.RUNNING, Status.SUCCESS, Status.FAILURE, Status.INVALID
 
@@ -156,13 +156,10 @@ class Condition(Leaf):
         self._keys = keys  # ref name -> full key (str) or Literal
 
     def _lookup(self, ref: str) -> Any:
-        b = self._keys[ref]
-        if b.__class__ is str:
-            try:
-                return _STORAGE[b]
-            except KeyError:
-                raise ExprEvalError(f"{{{ref}}} has no value yet") from None
-        return b.value
+        try:
+            return value_of(self._keys[ref])
+        except KeyError:
+            raise ExprEvalError(f"{{{ref}}} has no value yet") from None
 
     def update(self) -> Status:
         try:

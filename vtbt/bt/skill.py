@@ -26,6 +26,13 @@ _STORAGE = py_trees.blackboard.Blackboard.storage
 _RUNNING, _INVALID = Status.RUNNING, Status.INVALID  # py_trees' own store: its tools see vtbt keys
 
 
+def value_of(binding: Any) -> Any:
+    """A port binding's value now: a full blackboard key (str) or a Literal. KeyError if unset."""
+    if binding.__class__ is str:
+        return _STORAGE[binding]
+    return binding.value
+
+
 class RunContext:
     """What the runner gives every node of one tree: the robot's clock and its parts."""
 
@@ -105,12 +112,10 @@ class Skill(Leaf):
     def read(self, port: str) -> Any:
         """Value of an input port: the wired blackboard key's value, or its literal/default."""
         b = self._in[port]
-        if b.__class__ is str:
-            try:
-                return _STORAGE[b]
-            except KeyError:
-                raise PortError(f"{self.name}: input '{port}' reads {{{b}}}, which has no value yet") from None
-        return b.value
+        try:
+            return value_of(b)
+        except KeyError:
+            raise PortError(f"{self.name}: input '{port}' reads {{{b}}}, which has no value yet") from None
 
     def has(self, port: str) -> bool:
         """Whether an input has a value to read now (wired key set, or a literal/default)."""
