@@ -88,7 +88,10 @@ def cmd_run(ns: argparse.Namespace) -> int:
 
     sets = _parse_sets(ns.set or [])
     tree = load_tree(ns.tree, provided=set(sets))
-    opts = {"scene": ns.scene} if ns.scene else {}
+    opts: dict[str, Any] = {"scene": ns.scene} if ns.scene else {}
+    robot = ns.robot or tree.file.robot
+    if robot:
+        opts["robot"] = robot
     backend = make_backend(ns.backend, **opts)
     log_dir = ns.record or os.path.join("runs", f"{tree.name}-{time.strftime('%Y%m%d-%H%M%S')}")
     res = run(tree, backend, rate_hz=ns.rate, max_time_s=ns.max_time, seed=ns.seed, log_dir=log_dir, blackboard=sets)
@@ -208,7 +211,8 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("run", help="run a tree on a backend")
     p.add_argument("tree")
     p.add_argument("--backend", default="mujoco", help="mujoco (default), mock or wall")
-    p.add_argument("--scene", help="MJCF scene for the mujoco backend")
+    p.add_argument("--robot", help="robot or setup under robots/ (default: the tree's 'robot:')")
+    p.add_argument("--scene", help="MJCF scene for the mujoco backend (no robot)")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--rate", type=float, help="tick rate in Hz (default: the tree's tick_hz or 20)")
     p.add_argument("--max-time", type=float, help="halt after this many robot-clock seconds")

@@ -43,7 +43,7 @@ from . import nodes, yamlsrc
 from .expr import Expr, ExprError, compile_expr
 from .ports import Literal, Param, Port, parse_ref
 from .registry import get_skill
-from .skill import _STORAGE, RunContext, Skill
+from .skill import _STORAGE, BoundExpr, RunContext, Skill
 from .types import compatible, get_type, known_types
 from .yamlsrc import LList, LMap, Mark
 
@@ -107,6 +107,7 @@ class RawNode:
     expr: Expr | None = None
     expr_mark: Mark | None = None
     values: dict[str, tuple[Any, Mark]] = field(default_factory=dict)  # set: key -> value
+    expr_params: dict[str, Mark] = field(default_factory=dict)  # params of type expr -> position
 
 
 @dataclass
@@ -135,6 +136,7 @@ class Planned:
     outputs: dict[str, str] = field(default_factory=dict)
     refs: dict[str, Any] = field(default_factory=dict)  # condition ref -> full key | Literal
     values: dict[str, Any] = field(default_factory=dict)  # set: full key -> value
+    param_refs: dict[str, dict[str, Any]] = field(default_factory=dict)  # expr param -> ref -> full key
     file: str = ""
 
 
@@ -462,6 +464,12 @@ class Loader:
             problem = spec.problem(val)
             if problem:
                 self.err(params.vmark(pname), f"param '{pname}' {problem}", path)
+            elif spec.type == "expr":
+                try:
+                    node.params[pname] = compile_expr(val)
+                    node.expr_params[pname] = params.vmark(pname)
+                except ExprError as e:
+                    self.err(_offset(params.vmark(pname), val, e.offset), f"param '{pname}': {e.message}", path)
             else:
                 node.params[pname] = val
         for pname, spec in cls.params.items():
@@ -621,6 +629,14 @@ class Loader:
                 if not isinstance(full, Literal):
                     self._read(full, _Use("any", None, _offset(_res(raw.expr_mark), raw.expr.source, off), path,
                                           f"condition '{raw.expr.source}'"))
+        for pname, pmark in raw.expr_params.items():
+            expr = raw.params[pname]
+            refs = p.param_refs[pname] = {}
+            for ref, off in expr.keys:
+                full = refs[ref] = scope.resolve(ref)
+                if not isinstance(full, Literal):
+                    self._read(full, _Use("any", None, _offset(pmark, expr.source, off), path,
+                                          f"param '{pname}' ('{expr.source}')"))
         for key, (val, mark) in raw.values.items():
             full = scope.resolve(key)
             if isinstance(full, Literal):
@@ -828,7 +844,10 @@ def _build(p: Planned, ctx: RunContext) -> Any:
     elif k == "include":
         node = nodes.Subtree(name, kids[0], p.file)
     else:  # skill
-        node = raw.skill(name=name, params=raw.params, inputs=p.inputs, outputs=p.outputs, ctx=ctx)
+        params = dict(raw.params)
+        for pname, refs in p.param_refs.items():
+            params[pname] = BoundExpr(raw.params[pname], refs)
+        node = raw.skill(name=name, params=params, inputs=p.inputs, outputs=p.outputs, ctx=ctx)
     node._vt_path = p.path
     return node
 

@@ -33,6 +33,9 @@ class Observed:
     def _vt_set_status(self, new: Status) -> None:
         old = self._vt_status
         if new is not old:
+            if new.__class__ is not Status:
+                raise TypeError(f"{type(self).__name__}.status is the node's py_trees Status, not {new!r}: "
+                                "give your attribute another name")
             self._vt_status = new
             m = self._vt_monitor
             if m is not None and (new is not INVALID or old is RUNNING):

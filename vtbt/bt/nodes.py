@@ -29,7 +29,7 @@ from py_trees.common import OneShotPolicy, ParallelPolicy, Status
 
 from .expr import Expr, ExprEvalError
 from .monitor import Observed
-from .skill import _STORAGE, Leaf, RunContext, value_of
+from .skill import _STORAGE, BoundExpr, Leaf, RunContext
 
 RUNNING, SUCCESS, FAILURE, INVALID = Status.RUNNING, Status.SUCCESS, Status.FAILURE, Status.INVALID
 
@@ -153,23 +153,17 @@ class Condition(Leaf):
     def __init__(self, name: str, expr: Expr, keys: dict[str, Any]):
         super().__init__(name=name)
         self.expr = expr
-        self._keys = keys  # ref name -> full key (str) or Literal
-
-    def _lookup(self, ref: str) -> Any:
-        try:
-            return value_of(self._keys[ref])
-        except KeyError:
-            raise ExprEvalError(f"{{{ref}}} has no value yet") from None
+        self.bound = BoundExpr(expr, keys)
 
     def update(self) -> Status:
         try:
-            ok = self.expr.evaluate(self._lookup)
+            ok = self.bound.evaluate()
         except ExprEvalError as e:
             self.feedback_message = f"condition '{self.expr.source}' could not be evaluated: {e}"
             return FAILURE
         if ok:
             return SUCCESS
-        shown = ", ".join(f"{r}={_short(self._lookup(r))}" for r in dict.fromkeys(k for k, _ in self.expr.keys))
+        shown = self.bound.values()
         self.feedback_message = f"condition '{self.expr.source}' was false" + (f" ({shown})" if shown else "")
         return FAILURE
 
@@ -184,11 +178,6 @@ class SetValues(Leaf):
     def update(self) -> Status:
         _STORAGE.update(self.values)
         return SUCCESS
-
-
-def _short(v: Any) -> str:
-    s = repr(v)
-    return s if len(s) <= 40 else s[:37] + "..."
 
 
 def make_sequence(name: str, children: list[Behaviour], memory: bool) -> Behaviour:

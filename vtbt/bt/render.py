@@ -30,7 +30,7 @@ def _label(p: Planned) -> str:
     if r.kind == "include":
         return f"[subtree] {name} ({p.file})"
     ports = [f"{k}<-{_b(v)}" for k, v in p.inputs.items()] + [f"{k}->{v}" for k, v in p.outputs.items()]
-    params = ", ".join(f"{k}={v!r}" for k, v in r.params.items())
+    params = ", ".join(f"{k}={getattr(v, 'source', v)!r}" for k, v in r.params.items())
     return f"{name} [skill {r.skill.skill_name}]" + (f" {{{params}}}" if params else "") + (
         f"  {' '.join(ports)}" if ports else "")
 

@@ -33,6 +33,38 @@ def value_of(binding: Any) -> Any:
     return binding.value
 
 
+class BoundExpr:
+    """A condition bound to full blackboard keys: what a node evaluates at tick time."""
+
+    def __init__(self, expr: Any, refs: dict[str, Any]):
+        self.expr = expr
+        self.refs = refs  # ref name -> full key (str) or Literal
+        self.source = expr.source
+
+    def lookup(self, ref: str) -> Any:
+        from .expr import ExprEvalError
+
+        try:
+            return value_of(self.refs[ref])
+        except KeyError:
+            raise ExprEvalError(f"{{{ref}}} has no value yet") from None
+
+    def evaluate(self) -> Any:
+        """The value now; raises ExprEvalError when a key has no value or an operand is wrong."""
+        return self.expr.evaluate(self.lookup)
+
+    def values(self) -> str:
+        """``name=value`` of every key it reads, for failure reasons."""
+        out = []
+        for r in dict.fromkeys(k for k, _ in self.expr.keys):
+            try:
+                v = repr(self.lookup(r))
+            except Exception:  # noqa: BLE001
+                v = "<unset>"
+            out.append(f"{r}={v if len(v) <= 40 else v[:37] + '...'}")
+        return ", ".join(out)
+
+
 class RunContext:
     """What the runner gives every node of one tree: the robot's clock and its parts."""
 

@@ -83,4 +83,5 @@ register_type("vec3", _is_vec(3), "3 numbers (e.g. a point in metres, world fram
 register_type("quat", _is_vec(4), "unit quaternion w, x, y, z")
 register_type("joints", lambda v: isinstance(v, (list, tuple, np.ndarray)) and len(v) > 0, "joint vector, rad or m")
 register_type("pose", _is_pose, "rigid transform X_WF as a 4x4 homogeneous matrix or pin.SE3")
+register_type("expr", lambda v: isinstance(v, str), "a condition over blackboard values, e.g. \"{force_n} > 2\"")
 register_type("image", lambda v: isinstance(v, np.ndarray) and v.ndim in (2, 3), "H x W (x C) image array")

@@ -1,7 +1,9 @@
-"""Lockstep MuJoCo simulation that owns the robot's clock.
+"""Lockstep MuJoCo simulation that owns the robot's clock and runs its control loop.
 
-The clock is ``MjData.time``: a tick of period ``dt`` steps physics ``round(dt / timestep)``
-times, so runs are reproducible under a seed and independent of the host's speed.
+The clock is ``MjData.time``. A tick of period ``dt`` runs ``round(dt / timestep)`` physics steps;
+before each step every controller (arm, gripper) computes its command from that step's state
+(``mj_step1`` -> control -> ``mj_step2``), so control runs at the physics rate (500 Hz by default)
+and the guards see every step. Runs are reproducible under a seed.
 """
 
 from __future__ import annotations
@@ -13,9 +15,13 @@ import mujoco
 import numpy as np
 
 from ...errors import VtbtError
+from ...robot.config import ArmConfig, CameraConfig, GripperConfig, SetupConfig, load_setup
+from ...robot.robot import Robot
 from ..base import Backend, register_backend
+from .parts import MujocoArm, MujocoCamera, MujocoGripper
+from .scene import compose, mjcf_prefix
 
-# Used when no scene is given: a floor and a block, so a run exercises real stepping.
+# Used when no robot and no scene is given: a floor and a block, so a run exercises real stepping.
 DEFAULT_SCENE = """
 <mujoco model="vtbt_default">
   <option timestep="0.002"/>
@@ -41,36 +47,116 @@ class _DataClock:
 
 @register_backend("mujoco")
 class MujocoBackend(Backend):
-    """Args: scene: path to an MJCF file (default: a floor and a block)."""
+    """Args:
+        robot: a setup or robot name under robots/ (or a path); its parts become ``self.robot``.
+        scene: an MJCF file to simulate without robot parts.
+    """
 
-    def __init__(self, scene: str | None = None, **_: Any) -> None:
+    def __init__(self, robot: str | SetupConfig | None = None, scene: str | None = None, **_: Any) -> None:
         super().__init__()
-        try:
-            if scene is None:
-                self.model = mujoco.MjModel.from_xml_string(DEFAULT_SCENE)
-            else:
-                if not Path(scene).is_file():
-                    raise VtbtError(f"scene file not found: {scene}")
-                self.model = mujoco.MjModel.from_xml_path(str(scene))
-        except ValueError as e:  # MuJoCo's compile errors
-            raise VtbtError(f"MuJoCo cannot load scene {scene or '(default)'}: {e}") from None
+        self.setup = load_setup(robot) if isinstance(robot, str) else robot
+        if self.setup is not None:
+            self.model = compose(self.setup)
+        else:
+            try:
+                if scene is None:
+                    self.model = mujoco.MjModel.from_xml_string(DEFAULT_SCENE)
+                else:
+                    if not Path(scene).is_file():
+                        raise VtbtError(f"scene file not found: {scene}")
+                    self.model = mujoco.MjModel.from_xml_path(str(scene))
+            except ValueError as e:  # MuJoCo's compile errors
+                raise VtbtError(f"MuJoCo cannot load scene {scene or '(default)'}: {e}") from None
         self.data = mujoco.MjData(self.model)
         self.clock = _DataClock(self.data)
         self.scene = scene
+        self.controllers: list[Any] = []
+        self._build_parts()
+
+    def _build_parts(self) -> None:
+        self.controllers = []
+        if self.setup is None:
+            self.robot = None
+            return
+        mujoco.mj_resetData(self.model, self.data)
+        self._apply_home()
+        mujoco.mj_forward(self.model, self.data)
+        parts: dict[str, Any] = {}
+        for m in self.setup.mounts:
+            pre = mjcf_prefix(m)
+            for pname, cfg in m.robot.parts.items():
+                full = m.prefix + pname
+                if isinstance(cfg, ArmConfig):
+                    parts[full] = MujocoArm(full, cfg, self.model, self.data, m.robot.mjcf, pre)
+                elif isinstance(cfg, GripperConfig):
+                    parts[full] = MujocoGripper(full, cfg, self.model, self.data, pre)
+                elif isinstance(cfg, CameraConfig):
+                    parts[full] = MujocoCamera(full, cfg, self.model, self.data, pre)
+        for pname, cfg in self.setup.parts.items():
+            if isinstance(cfg, CameraConfig):
+                parts[pname] = MujocoCamera(pname, cfg, self.model, self.data)
+        self.controllers = [p for p in parts.values() if hasattr(p, "control")]
+        self.robot = Robot(self.setup.name, parts)
+
+    def _apply_home(self) -> None:
+        """Arms start at their configured home posture."""
+        for m in self.setup.mounts:
+            for cfg in m.robot.parts.values():
+                if isinstance(cfg, ArmConfig) and cfg.home is not None:
+                    for j, q in zip(cfg.joints, cfg.home):
+                        jid = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_JOINT, mjcf_prefix(m) + j)
+                        self.data.qpos[self.model.jnt_qposadr[jid]] = q
 
     def start(self, seed: int | None) -> None:
-        mujoco.mj_resetData(self.model, self.data)
         self.rng = np.random.default_rng(seed)
-        mujoco.mj_forward(self.model, self.data)
+        if self.setup is not None:
+            self._build_parts()  # fresh controllers, arms at home
+        else:
+            mujoco.mj_resetData(self.model, self.data)
+            mujoco.mj_forward(self.model, self.data)
+
+    def step(self) -> None:
+        """One physics step with the control loop in it."""
+        m, d = self.model, self.data
+        if self.controllers:
+            mujoco.mj_step1(m, d)
+            t = d.time
+            for c in self.controllers:
+                c.control(t)
+            mujoco.mj_step2(m, d)
+        else:
+            mujoco.mj_step(m, d)
 
     def advance(self, dt_s: float) -> None:
-        n = max(1, round(dt_s / self.model.opt.timestep))
-        for _ in range(n):
-            mujoco.mj_step(self.model, self.data)
+        for _ in range(max(1, round(dt_s / self.model.opt.timestep))):
+            self.step()
 
     def stop_motion(self) -> None:
-        self.data.ctrl[:] = 0.0
+        if self.robot is not None:
+            self.robot.stop()
+        else:
+            self.data.ctrl[:] = 0.0
+
+    def get_state(self) -> np.ndarray:
+        """The full physics state (reset to it with ``set_state``)."""
+        spec = mujoco.mjtState.mjSTATE_INTEGRATION
+        out = np.empty(mujoco.mj_stateSize(self.model, spec))
+        mujoco.mj_getState(self.model, self.data, out, spec)
+        return out
+
+    def set_state(self, state: np.ndarray) -> None:
+        mujoco.mj_setState(self.model, self.data, state, mujoco.mjtState.mjSTATE_INTEGRATION)
+        mujoco.mj_forward(self.model, self.data)
+        for c in self.controllers:  # hold where the restored state is, not where we were
+            c.ctrl.reset()
+
+    def close(self) -> None:
+        if self.robot is not None:
+            for p in self.robot.parts.values():
+                if hasattr(p, "close"):
+                    p.close()
 
     def describe(self) -> dict[str, Any]:
-        return {"backend": self.name, "lockstep": True, "scene": self.scene or "default",
+        return {"backend": self.name, "lockstep": True, "robot": self.setup.name if self.setup else None,
+                "scene": self.scene or (self.setup.scene if self.setup else "default"),
                 "timestep_s": self.model.opt.timestep}

@@ -1,0 +1,1 @@
+"""Pieces shared by skills (no skill registered here)."""

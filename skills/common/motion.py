@@ -1,0 +1,62 @@
+"""A skill that starts one robot motion and polls it: the shape of every motion skill.
+
+``start()`` sends the command when the node activates and returns the MotionStatus; ``update()``
+reports RUNNING while it runs, SUCCESS when the control loop says it succeeded, FAILURE with the
+control loop's reason (a guard, a goal not reached) or on timeout. Halting the node (a
+higher-priority branch, Ctrl-C) stops the part.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from py_trees.common import Status
+
+from vtbt.bt.skill import Skill
+from vtbt.errors import VtbtError
+from vtbt.robot.messages import MotionStatus
+
+
+class MotionSkill(Skill):
+    part_param = "arm"  # the param naming the robot part this skill drives
+    part_kind: Any = None  # the interface it must satisfy
+
+    def setup(self, **kwargs: Any) -> None:
+        robot = self.ctx.robot
+        if robot is None:
+            raise VtbtError(f"skill '{self.skill_name}' needs a robot: run with --robot or set 'robot:' in the tree")
+        self.part = robot.part(self.p[self.part_param], self.part_kind)
+
+    def start(self) -> MotionStatus:
+        raise NotImplementedError
+
+    def finished(self, status: MotionStatus) -> None:
+        """Write outputs after SUCCESS."""
+
+    def initialise(self) -> None:
+        super().initialise()
+        self.error = ""
+        self.motion: MotionStatus | None = None
+        self.deadline = self.clock_s() + self.p["timeout_s"]
+        try:
+            self.motion = self.start()
+        except VtbtError as e:  # an unreachable pose, a plan outside the limits
+            self.error = str(e)
+
+    def update(self) -> Status:
+        if self.error:
+            return self.fail(self.error)
+        st = self.motion
+        if st.state == "running":
+            if self.clock_s() > self.deadline:
+                self.part.stop()
+                return self.fail(f"timed out after {self.p['timeout_s']:g} s ({st.progress:.0%} done)")
+            return Status.RUNNING
+        if st.state == "succeeded":
+            self.finished(st)
+            return Status.SUCCESS
+        return self.fail(st.reason)
+
+    def terminate(self, new_status: Status) -> None:
+        if new_status is Status.INVALID and self.motion is not None and self.motion.state == "running":
+            self.part.stop()

@@ -1,0 +1,162 @@
+"""MuJoCo implementations of the robot interfaces: the same part names and messages as hardware."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import mujoco
+import numpy as np
+
+from ...robot.config import ArmConfig, CameraConfig, GripperConfig
+from ...robot.control import ArmController, GripperController
+from ...robot.kinematics import IKResult, Kinematics
+from ...robot.messages import (ArmState, CameraFrame, GripperState, ImpedanceHold, JointMove, LinearMove,
+                               MotionStatus, Stop, StreamTarget)
+from ...errors import VtbtError
+
+
+def _ids(model: mujoco.MjModel, kind: mujoco.mjtObj, names: list[str], what: str) -> list[int]:
+    out = []
+    for n in names:
+        i = mujoco.mj_name2id(model, kind, n)
+        if i < 0:
+            raise VtbtError(f"the MuJoCo model has no {what} '{n}'")
+        out.append(i)
+    return out
+
+
+class MujocoArm:
+    """An arm whose control loop runs inside the lockstep simulation."""
+
+    def __init__(self, name: str, cfg: ArmConfig, model: mujoco.MjModel, data: mujoco.MjData, mjcf: str, prefix: str):
+        self.name, self.cfg, self.model, self.data = name, cfg, model, data
+        self.home = None if cfg.home is None else cfg.home.copy()
+        joints = _ids(model, mujoco.mjtObj.mjOBJ_JOINT, [prefix + j for j in cfg.joints], "joint")
+        self.qadr = np.array([model.jnt_qposadr[j] for j in joints])
+        self.vadr = np.array([model.jnt_dofadr[j] for j in joints])
+        self.act = np.array(_ids(model, mujoco.mjtObj.mjOBJ_ACTUATOR, [prefix + a for a in cfg.actuators], "actuator"))
+        root = model.body_rootid[model.jnt_bodyid[joints[0]]]
+        X_WB = np.eye(4)
+        X_WB[:3, 3] = data.xpos[root]
+        X_WB[:3, :3] = data.xmat[root].reshape(3, 3)
+        self.kinematics = Kinematics(mjcf, cfg.joints, cfg.tool, X_WB)
+        self.ctrl = ArmController(cfg, self.kinematics)
+        self.t = 0.0
+
+    # -- control loop side ----------------------------------------------------------------------
+    def control(self, t: float) -> None:
+        d = self.data
+        self.t = t
+        tau = self.ctrl.step(t, d.qpos[self.qadr], d.qvel[self.vadr], d.qfrc_bias[self.vadr], d.qfrc_constraint[self.vadr])
+        d.ctrl[self.act] = tau
+
+    # -- Arm interface ------------------------------------------------------------------------
+    def q(self) -> np.ndarray:
+        return self.data.qpos[self.qadr].copy()
+
+    def state(self) -> ArmState:
+        d = self.data
+        return ArmState(stamp_s=d.time, q=self.q(), dq=d.qvel[self.vadr].copy(), tau=self.ctrl.tau.copy(),
+                        X_WT=self.kinematics.fk(self.q()), F_T=self.ctrl.F.copy(), fault=self.ctrl.fault)
+
+    def fk(self, q: np.ndarray | None = None) -> np.ndarray:
+        return self.kinematics.fk(self.q() if q is None else q)
+
+    def jacobian(self, q: np.ndarray | None = None) -> np.ndarray:
+        return self.kinematics.jacobian(self.q() if q is None else q)
+
+    def ik(self, X_WT: np.ndarray, q0: np.ndarray | None = None) -> IKResult:
+        return self.kinematics.ik(X_WT, self.q() if q0 is None else q0)
+
+    def move_joints(self, q_goal: np.ndarray, speed_scale: float = 1.0) -> MotionStatus:
+        return self.ctrl.command(JointMove(np.asarray(q_goal, float), speed_scale), self.data.time, self.q())
+
+    def move_linear(self, X_WT: np.ndarray, speed_m_s: float | None = None, speed_rad_s: float | None = None) -> MotionStatus:
+        cmd = LinearMove(np.asarray(X_WT, float), speed_m_s or self.cfg.linear_speed_m_s,
+                         speed_rad_s or self.cfg.angular_speed_rad_s)
+        return self.ctrl.command(cmd, self.data.time, self.q())
+
+    def impedance(self, X_WT: np.ndarray, stiffness: tuple[float, float] | None = None) -> MotionStatus:
+        return self.ctrl.command(ImpedanceHold(np.asarray(X_WT, float), stiffness), self.data.time, self.q())
+
+    def stream(self, X_WT: np.ndarray) -> MotionStatus:
+        if self.ctrl.mode == "stream" and self.ctrl.status.state == "running":
+            self.ctrl.refresh(X_WT, self.data.time)
+            return self.ctrl.status
+        return self.ctrl.command(StreamTarget(np.asarray(X_WT, float)), self.data.time, self.q())
+
+    def stop(self, reason: str = "stop requested") -> None:
+        self.ctrl.command(Stop(reason), self.data.time, self.q())
+
+    def wrench(self) -> np.ndarray:
+        return self.ctrl.F.copy()
+
+
+class MujocoGripper:
+    def __init__(self, name: str, cfg: GripperConfig, model: mujoco.MjModel, data: mujoco.MjData, prefix: str):
+        self.name, self.cfg, self.model, self.data = name, cfg, model, data
+        self.max_width_m = cfg.max_width_m
+        joints = _ids(model, mujoco.mjtObj.mjOBJ_JOINT, [prefix + j for j in cfg.joints], "joint")
+        self.qadr = np.array([model.jnt_qposadr[j] for j in joints])
+        self.vadr = np.array([model.jnt_dofadr[j] for j in joints])
+        self.act = np.array(_ids(model, mujoco.mjtObj.mjOBJ_ACTUATOR, [prefix + a for a in cfg.actuators], "actuator"))
+        self.ctrl = GripperController(cfg)
+        self.dt = model.opt.timestep
+
+    def control(self, t: float) -> None:
+        d = self.data
+        d.ctrl[self.act] = self.ctrl.step(t, self.dt, d.qpos[self.qadr], d.qvel[self.vadr])
+
+    def state(self) -> GripperState:
+        c = self.ctrl
+        return GripperState(self.data.time, c.width, c.width_rate, c.applied, c.held)
+
+    def open(self, speed_m_s: float | None = None) -> MotionStatus:
+        return self.ctrl.command(self.cfg.max_width_m, speed_m_s or self.cfg.speed_m_s, self.cfg.max_force_n, False)
+
+    def close_to(self, width_m: float, speed_m_s: float | None = None, force_n: float | None = None) -> MotionStatus:
+        return self.ctrl.command(width_m, speed_m_s or self.cfg.speed_m_s, force_n or self.cfg.force_n, False)
+
+    def grasp(self, force_n: float | None = None, speed_m_s: float | None = None) -> MotionStatus:
+        return self.ctrl.command(0.0, speed_m_s or self.cfg.speed_m_s, force_n or self.cfg.force_n, True)
+
+    def stop(self) -> None:
+        c = self.ctrl
+        if c.status.state == "running":
+            c.command(c.width, c.speed, c.force, False)
+
+
+class MujocoCamera:
+    """Offscreen RGB-D capture (``MUJOCO_GL=egl`` headless). Pinhole intrinsics from the MJCF fovy."""
+
+    def __init__(self, name: str, cfg: CameraConfig, model: mujoco.MjModel, data: mujoco.MjData, prefix: str = ""):
+        self.name, self.cfg, self.model, self.data = name, cfg, model, data
+        self.width, self.height = cfg.width, cfg.height
+        self.cam_id = _ids(model, mujoco.mjtObj.mjOBJ_CAMERA, [prefix + cfg.camera], "camera")[0]
+        fovy = np.radians(model.cam_fovy[self.cam_id])
+        f = 0.5 * cfg.height / np.tan(fovy / 2)
+        self.K = np.array([[f, 0, (cfg.width - 1) / 2], [0, f, (cfg.height - 1) / 2], [0, 0, 1.0]])
+        self._renderer: Any = None
+
+    def capture(self, depth: bool = True) -> CameraFrame:
+        if self._renderer is None:
+            self._renderer = mujoco.Renderer(self.model, self.height, self.width)
+        r, d = self._renderer, self.data
+        r.update_scene(d, camera=self.cam_id)
+        rgb = r.render().copy()
+        depth_m = None
+        if depth:
+            r.enable_depth_rendering()
+            r.update_scene(d, camera=self.cam_id)
+            depth_m = r.render().astype(np.float32)
+            r.disable_depth_rendering()
+        X_WC = np.eye(4)
+        X_WC[:3, 3] = d.cam_xpos[self.cam_id]
+        # MuJoCo cameras look along -z with y up; the optical frame looks along +z with y down
+        X_WC[:3, :3] = d.cam_xmat[self.cam_id].reshape(3, 3) @ np.diag([1.0, -1.0, -1.0])
+        return CameraFrame(d.time, rgb, depth_m, self.K.copy(), X_WC)
+
+    def close(self) -> None:
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
