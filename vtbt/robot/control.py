@@ -134,11 +134,14 @@ class ArmController:
         force = float(np.linalg.norm(self.F[:3]))
         if self.q_hold is None:
             self.q_hold = q.copy()
-        if self.mode != "hold":
+        if self.mode not in ("hold", "reflex"):
             self.peak_force_n = max(self.peak_force_n, force)
             self.status.info["peak_force_n"] = self.peak_force_n
             if force > cfg.wrench_limit_n:
                 self._halt(q, f"wrench limit: |F| = {force:.1f} N > {cfg.wrench_limit_n:g} N")
+                # reflex: no position stiffness for a moment, so the contact pushes the arm back
+                # instead of the arm pressing on; then hold wherever it came to rest
+                self.mode, self.reflex_until = "reflex", t + 0.15
             elif np.any(np.abs(dq) > cfg.velocity_guard * cfg.velocity):
                 j = int(np.argmax(np.abs(dq) / cfg.velocity))
                 self._halt(q, f"velocity guard: joint {cfg.joints[j]} at {dq[j]:.2f} rad/s")
@@ -148,7 +151,11 @@ class ArmController:
             elif self.mode == "stream" and t - self.last_cmd_s > cfg.watchdog_s:
                 self._halt(q, f"watchdog: no new target for {t - self.last_cmd_s:.3f} s (limit {cfg.watchdog_s:g} s)")
 
-        if self.mode == "hold":
+        if self.mode == "reflex":
+            tau = -cfg.kd * dq
+            if t >= self.reflex_until:
+                self.mode, self.q_hold = "hold", q.copy()
+        elif self.mode == "hold":
             tau = cfg.kp * (self.q_hold - q) - cfg.kd * dq
         elif self.mode == "joint":
             te = t - self.t0
@@ -174,7 +181,7 @@ class ArmController:
             e = pose_error(Xt, X)
             v = J @ dq
             wrench = self.K @ e + self.D @ (vt - v)
-            if self.mode == "linear":  # a motion must arrive: integral action removes payload sag
+            if self.mode == "linear" and te >= self.timing.duration:  # settle: integral removes payload sag
                 self.integral = np.clip(self.integral + self.K @ e * (2.0 * self.dt), -self.i_max, self.i_max)
                 wrench = wrench + self.integral
             # damped pseudo-inverse for the nullspace projector; posture = where the motion began

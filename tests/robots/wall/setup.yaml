@@ -1,0 +1,4 @@
+name: wall_test
+scene: scene.xml
+robots:
+  - {robot: ../../../robots/kinova_gen3_2f85, mount: arm_mount}

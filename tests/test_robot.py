@@ -1,0 +1,261 @@
+"""Robot layer against MuJoCo physics: kinematics agree, motions respect limits, guards stop.
+
+Every shipped setup and robot under robots/ is swept (add a folder, it is tested).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import mujoco
+import numpy as np
+import pytest
+
+from vtbt.backends.mujoco.backend import MujocoBackend
+from vtbt.backends.mujoco.scene import mjcf_prefix
+from vtbt.errors import VtbtError
+from vtbt.robot.config import ConfigError, load_setup
+from vtbt.robot.kinematics import pose_error
+from vtbt.robot.trajectory import JointTrajectory, Limits
+
+ROOT = Path(__file__).parent.parent
+SETUPS = sorted(p.parent.name for p in (ROOT / "robots").glob("*/setup.yaml"))
+ROBOTS = sorted(p.parent.name for p in (ROOT / "robots").glob("*/robot.yaml"))
+WALL = str(Path(__file__).parent / "robots" / "wall")
+
+
+def _arms(backend):
+    return [p for p in backend.robot.parts.values() if hasattr(p, "kinematics")]
+
+
+@pytest.mark.parametrize("name", SETUPS + ROBOTS)
+def test_pinocchio_fk_equals_mujoco(name):
+    b = MujocoBackend(robot=name)
+    b.start(0)
+    m, d = b.model, b.data
+    rng = np.random.default_rng(1)
+    assert _arms(b), f"{name} has no arm"
+    worst = 0.0
+    for arm in _arms(b):
+        mount = next(mt for mt in b.setup.mounts if arm.name.startswith(mt.prefix) and arm.name[len(mt.prefix):] in mt.robot.parts)
+        kin = arm.kinematics
+        frames = [f.name for f in kin.model.frames if f.type in (mujoco_frame_types())]
+        for _ in range(20):
+            q = rng.uniform(np.maximum(kin.lower, -np.pi), np.minimum(kin.upper, np.pi))
+            d.qpos[:] = m.qpos0
+            d.qpos[arm.qadr] = q
+            mujoco.mj_kinematics(m, d)
+            for fname in frames:
+                sid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, mjcf_prefix(mount) + fname)
+                if sid < 0:
+                    continue
+                X = kin.fk(q, fname)
+                worst = max(worst, np.abs(X[:3, 3] - d.site_xpos[sid]).max(),
+                            np.abs(X[:3, :3] - d.site_xmat[sid].reshape(3, 3)).max())
+    assert worst < 1e-9, worst
+
+
+def mujoco_frame_types():
+    import pinocchio as pin
+
+    return (pin.FrameType.OP_FRAME,)
+
+
+@pytest.fixture(scope="module")
+def gen3():
+    b = MujocoBackend(robot="kinova_gen3_2f85")
+    b.start(0)
+    return b
+
+
+def test_ik_reaches_50_random_reachable_poses(gen3):
+    arm = gen3.robot.parts["arm"]
+    kin = arm.kinematics
+    rng = np.random.default_rng(7)
+    lo, hi = np.maximum(kin.lower, -np.pi), np.minimum(kin.upper, np.pi)
+    fails = []
+    for i in range(50):
+        X = kin.fk(rng.uniform(lo, hi))
+        r = kin.ik(X, arm.home, seed=i)
+        e = pose_error(X, kin.fk(r.q))
+        ok = r.success and np.linalg.norm(e[:3]) <= 1e-3 and np.degrees(np.linalg.norm(e[3:])) <= 1.0
+        ok = ok and kin.within_limits(r.q)
+        if not ok:
+            fails.append((i, r.position_error_m, r.rotation_error_rad))
+    assert not fails, fails
+
+
+def test_trajectories_respect_position_velocity_acceleration_and_jerk_limits(gen3):
+    arm = gen3.robot.parts["arm"]
+    kin, cfg = arm.kinematics, arm.cfg
+    lim = Limits(kin.lower, kin.upper, cfg.velocity, cfg.acceleration, cfg.jerk)
+    rng = np.random.default_rng(3)
+    lo, hi = np.maximum(kin.lower, -np.pi), np.minimum(kin.upper, np.pi)
+    dt = 1e-3
+    for _ in range(10):
+        traj = JointTrajectory(rng.uniform(lo, hi), rng.uniform(lo, hi), lim)
+        t = np.arange(0, traj.duration + dt, dt)
+        p, v, a = (np.array(x) for x in zip(*(traj.sample(ti) for ti in t)))
+        jerk = np.diff(a, axis=0) / dt
+        assert np.all(p >= lim.lower - 1e-9) and np.all(p <= lim.upper + 1e-9)
+        assert np.all(np.abs(v) <= lim.velocity * (1 + 1e-6) + 1e-9)
+        assert np.all(np.abs(a) <= lim.acceleration * (1 + 1e-6) + 1e-9)
+        assert np.all(np.abs(jerk) <= lim.jerk * (1 + 1e-3) + 1e-6)
+        assert np.allclose(p[-1], traj.q1, atol=1e-9) and np.allclose(v[-1], 0, atol=1e-9)
+    with pytest.raises(VtbtError, match="outside"):
+        JointTrajectory(arm.home, np.where(np.isfinite(kin.upper), kin.upper + 0.1, 0), lim)
+
+
+def _run(b, status, steps):
+    for _ in range(steps):
+        b.step()
+        if status.done:
+            break
+    return status
+
+
+def test_executed_joint_motion_tracks_within_the_velocity_limits():
+    b = MujocoBackend(robot="kinova_gen3_2f85")
+    b.start(0)
+    arm = b.robot.parts["arm"]
+    goal = arm.home + np.array([0.6, -0.4, 0.5, 0.5, -0.6, 0.4, 0.8])
+    st = arm.move_joints(goal)
+    peak = np.zeros(7)
+    for _ in range(5000):
+        b.step()
+        peak = np.maximum(peak, np.abs(b.data.qvel[arm.vadr]))
+        if st.done:
+            break
+    assert st.state == "succeeded", st.reason
+    assert np.all(peak <= arm.cfg.velocity * 1.05), peak / arm.cfg.velocity
+    assert np.abs(arm.q() - goal).max() < 2e-3
+
+
+def _wall_force(b):
+    m, d = b.model, b.data
+    wall = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "wall")
+    f, total = np.zeros(6), 0.0
+    for i in range(d.ncon):
+        c = d.contact[i]
+        if wall in (c.geom1, c.geom2):
+            mujoco.mj_contactForce(m, d, i, f)
+            total += f[0]
+    return total
+
+
+TIP = 0.0107  # fingertips stand this far ahead of the TCP along the tool axis
+WALL_X = 0.68  # the wall's face
+
+
+def _near_wall(b, gap):
+    """Approach the wall: quickly to 2 cm, then at 1 cm/s to ``gap`` (impacts are impulses)."""
+    arm = b.robot.parts["arm"]
+    X = arm.fk()
+    for g, speed in ((0.02, 0.15), (gap, 0.01)):
+        X[0, 3] = WALL_X - TIP - g  # the tool points along +x at home
+        st = _run(b, arm.move_linear(X, speed_m_s=speed), 6000)
+        assert st.state == "succeeded", st.reason
+    return arm, X
+
+
+def test_impedance_push_on_a_rigid_wall_settles_at_k_times_penetration():
+    b = MujocoBackend(robot=WALL)
+    b.start(0)
+    b.model.geom_solref[mujoco.mj_name2id(b.model, mujoco.mjtObj.mjOBJ_GEOM, "wall"), 0] = 0.002  # rigid
+    arm, X = _near_wall(b, 0.0005)
+    penetration = 0.03
+    target = X.copy()
+    x0 = target[0, 3]
+    for k in range(int(0.035 / 0.01 / b.model.opt.timestep)):  # the target moves in at 1 cm/s
+        target[0, 3] = min(x0 + 0.01 * k * b.model.opt.timestep, WALL_X - TIP + penetration)
+        arm.stream(target)
+        b.step()
+    target[0, 3] = WALL_X - TIP + penetration
+    st = arm.impedance(target)
+    for _ in range(1000):
+        b.step()
+    K = arm.cfg.translational_stiffness
+    f = _wall_force(b)
+    assert st.state == "running"
+    assert abs(f - K * penetration) <= 0.15 * K * penetration, (f, K * penetration)
+    assert abs(np.linalg.norm(arm.wrench()[:3]) - f) < 0.05 * f  # the joint-torque estimate agrees
+
+
+@pytest.mark.parametrize("limit_n,speed,solref", [(10.0, 0.02, 0.05), (5.0, 0.01, 0.05), (10.0, 0.01, 0.01)])
+def test_wrench_limit_stops_the_arm_with_peak_at_most_1_5_f(limit_n, speed, solref):
+    """Padded (solref 0.05) and firm (0.01) surfaces at contact-seeking speeds.
+
+    A rigid impact's peak is set by the impulse (~ v * m_eff / contact time), not by the guard:
+    at 5 cm/s on a firm wall it is 7x the limit whatever the control rate, so guarded approaches
+    must be slow, as these are.
+    """
+    b = MujocoBackend(robot=WALL)
+    b.start(0)
+    b.model.geom_solref[mujoco.mj_name2id(b.model, mujoco.mjtObj.mjOBJ_GEOM, "wall"), 0] = solref
+    arm, X = _near_wall(b, 0.01)
+    arm.ctrl.cfg.wrench_limit_n = limit_n
+    goal = X.copy()
+    goal[0, 3] += 0.06
+    st = arm.move_linear(goal, speed_m_s=speed)
+    peak = 0.0
+    for _ in range(4000):
+        b.step()
+        peak = max(peak, _wall_force(b))
+    assert st.state == "aborted" and st.reason.startswith("wrench limit"), st.reason
+    assert arm.state().fault.startswith("wrench limit")
+    assert limit_n * 0.9 <= peak <= 1.5 * limit_n, peak
+    assert _wall_force(b) < limit_n  # it does not keep pressing
+
+
+def test_watchdog_stops_a_stream_that_goes_quiet(gen3):
+    b = gen3
+    b.start(0)
+    arm = b.robot.parts["arm"]
+    X = arm.fk()
+    X[2, 3] -= 0.01
+    st = arm.stream(X)
+    for _ in range(50):  # 0.1 s: fed every step
+        arm.stream(X)
+        b.step()
+    assert st.state == "running"
+    for _ in range(200):  # 0.4 s without a new target
+        b.step()
+    assert st.state == "aborted" and "watchdog" in st.reason
+    q = arm.q()
+    for _ in range(250):
+        b.step()
+    assert np.abs(arm.q() - q).max() < 1e-3  # holding still
+
+
+def test_pick_and_place_tree_moves_the_block(vtbt_harness):
+    b = MujocoBackend(robot="gen3_table")
+    res = vtbt_harness.run_tree(str(ROOT / "trees" / "pick_place_block.yaml"), backend=b, max_time_s=60)
+    assert res.status == "SUCCESS", (res.failed_node, res.reason)
+    block = b.data.xpos[mujoco.mj_name2id(b.model, mujoco.mjtObj.mjOBJ_BODY, "block")]
+    target = np.array([0.45, 0.2, 0.02])
+    assert np.linalg.norm(block[:2] - target[:2]) < 0.01, block
+    assert abs(block[2] - 0.02) < 0.003
+    assert res.outputs["held"] is True
+    assert res.outputs["overhead_rgb"].shape == (480, 640, 3)
+
+
+def test_unreachable_pose_is_a_clear_failure(vtbt_harness):
+    b = MujocoBackend(robot="kinova_gen3_2f85")
+    res = vtbt_harness.run_skill("move_to_pose", inputs={"position": [2.0, 0.0, 0.5]}, backend=b)
+    assert res.status == "FAILURE" and "no IK solution" in res.reason
+
+
+def test_skill_without_the_part_fails_at_setup(vtbt_harness):
+    with pytest.raises(VtbtError, match="has no part 'left_arm'"):
+        vtbt_harness.run_skill("move_joints", params={"arm": "left_arm"}, backend=MujocoBackend(robot="kinova_gen3_2f85"))
+
+
+def test_bad_robot_config_names_file_and_line(tmp_path):
+    (tmp_path / "robot.yaml").write_text("name: bad\nmjcf: nope.xml\nparts:\n  arm:\n    type: arm\n    joints: [a]\n"
+                                         "    limits: {velocity: [1, 2]}\n    gains: {kp: 1, kd: 1, ki: 3}\n")
+    with pytest.raises(ConfigError) as e:
+        load_setup(str(tmp_path))
+    text = str(e.value)
+    assert f"{tmp_path}/robot.yaml:2:7" in text and "MJCF file not found" in text
+    assert ":7:" in text and "'velocity' must be 1 numbers" in text
+    assert "unknown field 'ki' in gains" in text
