@@ -191,6 +191,10 @@ def cmd_bench(ns: argparse.Namespace) -> int:
 
     if ns.what == "tree":
         return bench_tree.main(["--nodes", str(ns.nodes), "--ticks", str(ns.ticks), "--repeats", str(ns.repeats)])
+    if ns.what == "robot":
+        from .bench import robot as bench_robot
+
+        return bench_robot.main([])
     raise VtbtError(f"unknown benchmark {ns.what!r}")
 
 
@@ -229,7 +233,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(fn=cmd_skills)
 
     p = sub.add_parser("bench", help="benchmarks that print figures")
-    p.add_argument("what", choices=["tree"])
+    p.add_argument("what", choices=["tree", "robot"])
     p.add_argument("--nodes", type=int, default=1000)
     p.add_argument("--ticks", type=int, default=200)
     p.add_argument("--repeats", type=int, default=7)

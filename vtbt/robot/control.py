@@ -47,6 +47,7 @@ class ArmController:
         self.i_max = np.array([20.0] * 3 + [2.0] * 3)  # N, N m: anti-windup bound of the integral wrench
         self.dt = 0.002
         self._t_prev: float | None = None
+        self._eye6, self._eyen = np.eye(6), np.eye(kin.nq)
         self.F = np.zeros(6)
         self.X = np.eye(4)
         self.last_cmd_s = 0.0
@@ -129,8 +130,10 @@ class ArmController:
         self._t_prev = t
         X, J = self.kin.fk_jacobian(q)
         self.X = X
-        # external wrench on the tool from the joint torques contact causes (what torque-sensing arms do)
-        self.F = np.linalg.lstsq(J.T, tau_ext, rcond=1e-3)[0]
+        # external wrench on the tool from the joint torques contact causes (what torque-sensing arms
+        # do): least squares of J^T F = tau_ext, lightly damped near singularities
+        JJt = J @ J.T + 1e-6 * self._eye6
+        self.F = np.linalg.solve(JJt, J @ tau_ext)
         force = float(np.linalg.norm(self.F[:3]))
         if self.q_hold is None:
             self.q_hold = q.copy()
@@ -185,8 +188,7 @@ class ArmController:
                 self.integral = np.clip(self.integral + self.K @ e * (2.0 * self.dt), -self.i_max, self.i_max)
                 wrench = wrench + self.integral
             # damped pseudo-inverse for the nullspace projector; posture = where the motion began
-            JJt = J @ J.T + 1e-4 * np.eye(6)
-            N = np.eye(len(q)) - J.T @ np.linalg.solve(JJt, J)
+            N = self._eyen - J.T @ np.linalg.solve(JJt + 1e-4 * self._eye6, J)
             tau = J.T @ wrench + N @ (cfg.nullspace_kp * (self.q_start - q) - 0.1 * cfg.kd * dq) - 0.05 * cfg.kd * dq
             if self.mode == "linear" and te >= self.timing.duration:
                 pe, re = float(np.linalg.norm(e[:3])), float(np.linalg.norm(e[3:]))

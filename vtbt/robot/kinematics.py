@@ -68,6 +68,7 @@ class Kinematics:
         self.X_WB = np.eye(4) if X_WB is None else np.asarray(X_WB, float)
         self._X_WB = pin.SE3(self.X_WB)
         self._R_WB = self.X_WB[:3, :3]
+        self._base_is_identity = bool(np.allclose(self.X_WB, np.eye(4), atol=1e-15))
 
     # -- forward ------------------------------------------------------------------------------
     def fk(self, q: np.ndarray, frame: str | None = None) -> np.ndarray:
@@ -84,13 +85,13 @@ class Kinematics:
         return np.vstack([R @ J[:3], R @ J[3:]])
 
     def fk_jacobian(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Tool pose and Jacobian in one pass (the control loop's call)."""
-        q = np.asarray(q, float)
+        """Tool pose and Jacobian in one pass (the control loop's and IK's call)."""
         J = pin.computeFrameJacobian(self.model, self.data, q, self.tool_id, pin.LOCAL_WORLD_ALIGNED)
-        pin.updateFramePlacement(self.model, self.data, self.tool_id)
-        X = (self._X_WB * self.data.oMf[self.tool_id]).homogeneous
+        X = pin.updateFramePlacement(self.model, self.data, self.tool_id).homogeneous
+        if self._base_is_identity:
+            return X, J
         R = self._R_WB
-        return X, np.vstack([R @ J[:3], R @ J[3:]])
+        return self.X_WB @ X, np.vstack([R @ J[:3], R @ J[3:]])
 
     def within_limits(self, q: np.ndarray, margin: float = 0.0) -> bool:
         return bool(np.all(q >= self.lower + margin) and np.all(q <= self.upper - margin))
@@ -105,7 +106,7 @@ class Kinematics:
         tol_rad: float = 1e-3,
         max_iters: int = 60,
         restarts: int = 8,
-        damping: float = 1e-3,
+        damping: float = 0.05,
         seed: int = 0,
         posture: np.ndarray | None = None,
     ) -> IKResult:
@@ -133,7 +134,7 @@ class Kinematics:
                 total += 1
                 if pe < tol_m and re < tol_rad:
                     return IKResult(q, True, pe, re, total, attempt)
-                lam = damping + 0.05 * min(1.0, pe + re)  # more damping far from the goal
+                lam = damping * min(1.0, pe + re)  # Levenberg-style: damped far away, Gauss-Newton near
                 dq = J.T @ np.linalg.solve(J @ J.T + lam * eye6, e)
                 if posture is not None:  # secondary task in the nullspace
                     N = np.eye(self.nq) - np.linalg.pinv(J) @ J
