@@ -9,6 +9,7 @@ from pathlib import Path
 
 import mujoco
 import numpy as np
+import pinocchio as pin
 import pytest
 
 from vtbt.backends.mujoco.backend import MujocoBackend
@@ -39,26 +40,28 @@ def test_pinocchio_fk_equals_mujoco(name):
     for arm in _arms(b):
         mount = next(mt for mt in b.setup.mounts if arm.name.startswith(mt.prefix) and arm.name[len(mt.prefix):] in mt.robot.parts)
         kin = arm.kinematics
-        frames = [f.name for f in kin.model.frames if f.type in (mujoco_frame_types())]
+        pre = mjcf_prefix(mount)
+        # every Pinocchio site/body frame that MuJoCo also has: sites of MJCF robots, links of URDFs
+        pairs = []
+        for f in kin.model.frames:
+            sid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, pre + f.name)
+            bid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, pre + f.name)
+            if f.type == pin.FrameType.OP_FRAME and sid >= 0:
+                pairs.append((f.name, "site", sid))
+            elif f.type == pin.FrameType.BODY and bid >= 0:
+                pairs.append((f.name, "body", bid))
+        assert any(name == arm.cfg.tool for name, _, _ in pairs), "the tool frame is not compared"
+        assert len(pairs) >= 8
         for _ in range(20):
             q = rng.uniform(np.maximum(kin.lower, -np.pi), np.minimum(kin.upper, np.pi))
             d.qpos[:] = m.qpos0
             d.qpos[arm.qadr] = q
             mujoco.mj_kinematics(m, d)
-            for fname in frames:
-                sid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, mjcf_prefix(mount) + fname)
-                if sid < 0:
-                    continue
+            for fname, kind, i in pairs:
                 X = kin.fk(q, fname)
-                worst = max(worst, np.abs(X[:3, 3] - d.site_xpos[sid]).max(),
-                            np.abs(X[:3, :3] - d.site_xmat[sid].reshape(3, 3)).max())
+                p, R = (d.site_xpos[i], d.site_xmat[i]) if kind == "site" else (d.xpos[i], d.xmat[i])
+                worst = max(worst, np.abs(X[:3, 3] - p).max(), np.abs(X[:3, :3] - R.reshape(3, 3)).max())
     assert worst < 1e-9, worst
-
-
-def mujoco_frame_types():
-    import pinocchio as pin
-
-    return (pin.FrameType.OP_FRAME,)
 
 
 @pytest.fixture(scope="module")

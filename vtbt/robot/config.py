@@ -83,8 +83,9 @@ class SensorConfig:
 class RobotConfig:
     name: str
     path: str  # robot.yaml
-    mjcf: str
+    mjcf: str  # the robot model file: MJCF, or a URDF (``format`` says which)
     parts: dict[str, Any]  # part name -> ArmConfig | GripperConfig | CameraConfig | SensorConfig
+    format: str = "mjcf"
 
 
 @dataclass
@@ -243,6 +244,28 @@ def _parse_part(r: _Reader, name: str, p: Any, mark: Mark) -> Any:
     return None
 
 
+def package_dirs() -> list[Path]:
+    """Where ``package://NAME/...`` is looked up: $VTBT_PACKAGE_PATH, then installed share/ trees
+    (PyPI robot-description packages such as example-robot-data install under cmeel.prefix/share)."""
+    import site
+    import sys
+
+    dirs = [Path(p) for p in os.environ.get("VTBT_PACKAGE_PATH", "").split(os.pathsep) if p]
+    for sp in [*site.getsitepackages(), site.getusersitepackages(), *sys.path]:
+        dirs.append(Path(sp) / "cmeel.prefix" / "share")
+    dirs.append(Path(sys.prefix) / "share")
+    return [d for d in dict.fromkeys(dirs) if d.is_dir()]
+
+
+def resolve_package_uri(uri: str) -> str | None:
+    rest = uri[len("package://"):]
+    for d in package_dirs():
+        cand = d / rest
+        if cand.exists():
+            return str(cand)
+    return None
+
+
 def resolve(name_or_path: str, filename: str) -> str:
     """A robot/setup by folder name under robots/, or a path to its folder or YAML file."""
     p = Path(name_or_path)
@@ -259,22 +282,29 @@ def load_robot(name_or_path: str) -> RobotConfig:
     doc = r.load()
     cfg = None
     if doc is not None:
-        r.known(doc, {"name", "mjcf", "parts", "description"}, "robot.yaml")
+        r.known(doc, {"name", "mjcf", "urdf", "parts", "description"}, "robot.yaml")
         name = r.get(doc, "name", str, what="robot.yaml")
-        mjcf = r.get(doc, "mjcf", str, what="robot.yaml")
+        fmt = "urdf" if "urdf" in doc else "mjcf"
+        if "urdf" in doc and "mjcf" in doc:
+            r.err(doc.kmark("urdf"), "give one robot model: 'mjcf:' or 'urdf:'")
+        mjcf = r.get(doc, fmt, str, what="robot.yaml (a robot model: 'mjcf:' or 'urdf:')")
         parts_map = r.get(doc, "parts", LMap, what="robot.yaml")
         parts: dict[str, Any] = {}
         if mjcf is not None:
-            mjcf_path = os.path.normpath(os.path.join(os.path.dirname(path), mjcf))
+            if mjcf.startswith("package://"):
+                found = resolve_package_uri(mjcf)
+                mjcf_path = found or mjcf
+            else:
+                mjcf_path = os.path.normpath(os.path.join(os.path.dirname(path), mjcf))
             if not os.path.isfile(mjcf_path):
-                r.err(doc.vmark("mjcf"), f"MJCF file not found: {mjcf_path}")
+                r.err(doc.vmark(fmt), f"{fmt.upper()} file not found: {mjcf_path}")
         if parts_map is not None:
             for pname, p in parts_map.items():
                 part = _parse_part(r, pname, p, parts_map.vmark(pname))
                 if part is not None:
                     parts[pname] = part
         if name and mjcf:
-            cfg = RobotConfig(name=name, path=path, mjcf=mjcf_path, parts=parts)
+            cfg = RobotConfig(name=name, path=path, mjcf=mjcf_path, parts=parts, format=fmt)
     if r.diags or cfg is None:
         raise ConfigError(r.diags or [Diagnostic(path, 1, 1, "invalid robot config")])
     return cfg

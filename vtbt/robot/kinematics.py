@@ -37,7 +37,7 @@ class Kinematics:
     """FK, frame Jacobians and IK of one arm.
 
     Args:
-        mjcf: robot-only MJCF file (its first body at identity).
+        mjcf: robot-only MJCF file (its first body at identity), or a URDF.
         joints: the arm's joint names, in command order.
         tool: the tool frame (an MJCF site or body name).
         X_WB: world pose of the robot's root body.
@@ -45,7 +45,7 @@ class Kinematics:
 
     def __init__(self, mjcf: str, joints: list[str], tool: str, X_WB: np.ndarray | None = None):
         try:
-            full = pin.buildModelFromMJCF(mjcf)
+            full = pin.buildModelFromUrdf(mjcf) if mjcf.endswith(".urdf") else pin.buildModelFromMJCF(mjcf)
         except Exception as e:  # noqa: BLE001 - Pinocchio raises plain RuntimeErrors
             raise VtbtError(f"Pinocchio cannot load {mjcf}: {e}") from None
         names = [full.names[i] for i in range(1, full.njoints)]

@@ -6,10 +6,13 @@ same file Pinocchio loads is what MuJoCo simulates. The control rate sets the ph
 
 from __future__ import annotations
 
+import re
+from pathlib import Path
+
 import mujoco
 
 from ...errors import VtbtError
-from ...robot.config import Mount, SetupConfig
+from ...robot.config import ArmConfig, GripperConfig, Mount, RobotConfig, SetupConfig, resolve_package_uri
 
 EMPTY_SCENE = """
 <mujoco model="floor">
@@ -21,6 +24,34 @@ EMPTY_SCENE = """
   </worldbody>
 </mujoco>
 """
+
+
+def _urdf_spec(robot: RobotConfig) -> mujoco.MjSpec:
+    """A user's URDF as MuJoCo sees it: package:// meshes resolved, fixed links kept as bodies
+    (so every URDF frame exists on both sides), collision meshes only, and one torque motor per
+    arm/gripper joint (URDFs carry no actuators)."""
+    text = Path(robot.mjcf).read_text(encoding="utf-8")
+
+    def sub(match: re.Match) -> str:
+        found = resolve_package_uri(match.group(0))
+        if found is None:
+            raise VtbtError(f"{robot.mjcf}: cannot resolve {match.group(0)} (set VTBT_PACKAGE_PATH)")
+        return found
+
+    text = re.sub(r"package://[^\"'\s<>]+", sub, text)
+    text = re.sub(r"(<robot\b[^>]*>)", r'\1<mujoco><compiler discardvisual="true" fusestatic="false" '
+                  r'strippath="false" boundmass="1e-6" boundinertia="1e-9"/></mujoco>', text, count=1)
+    spec = mujoco.MjSpec.from_string(text)
+    for part in robot.parts.values():
+        if isinstance(part, ArmConfig):
+            for j, a, eff in zip(part.joints, part.actuators, part.effort):
+                spec.add_actuator(name=a, target=j, trntype=mujoco.mjtTrn.mjTRN_JOINT, ctrlrange=[-eff, eff],
+                                  ctrllimited=True)
+        elif isinstance(part, GripperConfig):
+            for j, a in zip(part.joints, part.actuators):
+                spec.add_actuator(name=a, target=j, trntype=mujoco.mjtTrn.mjTRN_JOINT,
+                                  ctrlrange=[-part.max_force_n, part.max_force_n], ctrllimited=True)
+    return spec
 
 
 def mjcf_prefix(m: Mount) -> str:
@@ -37,7 +68,7 @@ def compose(setup: SetupConfig) -> mujoco.MjModel:
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
     for m in setup.mounts:
         try:
-            rspec = mujoco.MjSpec.from_file(m.robot.mjcf)
+            rspec = _urdf_spec(m.robot) if m.robot.format == "urdf" else mujoco.MjSpec.from_file(m.robot.mjcf)
         except ValueError as e:
             raise VtbtError(f"MuJoCo cannot load robot {m.robot.mjcf}: {e}") from None
         root = rspec.worldbody.first_body()
