@@ -262,3 +262,49 @@ def test_bad_robot_config_names_file_and_line(tmp_path):
     assert f"{tmp_path}/robot.yaml:2:7" in text and "MJCF file not found" in text
     assert ":7:" in text and "'velocity' must be 1 numbers" in text
     assert "unknown field 'ki' in gains" in text
+
+
+def test_runs_are_deterministic_and_states_restore():
+    def run_once():
+        b = MujocoBackend(robot="gen3_table")
+        b.start(5)
+        arm, grip = b.robot.parts["arm"], b.robot.parts["gripper"]
+        _run(b, arm.move_joints(arm.home + 0.3), 4000)
+        _run(b, grip.grasp(), 1000)
+        return b, b.data.qpos.copy()
+
+    b, qa = run_once()
+    _, qb = run_once()
+    assert np.array_equal(qa, qb)  # bit-identical under the same seed
+    saved = b.get_state()
+    arm = b.robot.parts["arm"]
+    _run(b, arm.move_joints(arm.home), 4000)
+    b.set_state(saved)
+    assert np.array_equal(b.data.qpos, qa)
+    for _ in range(200):  # the controllers hold the restored posture, not the last goal
+        b.step()
+    assert np.abs(b.data.qpos[arm.qadr] - qa[arm.qadr]).max() < 2e-3
+
+
+def test_skills_on_a_robot_through_the_harness(vtbt_harness):
+    res = vtbt_harness.run_skill("move_joints", robot="kinova_gen3_2f85")
+    assert res.status == "SUCCESS"  # home from home: nothing to do, done at once
+    res = vtbt_harness.run_tree({"tree": "t", "root": {"sequence": [
+        {"skill": "close_gripper", "params": {"timeout_s": 3.0}},
+    ]}}, robot="kinova_gen3_2f85")
+    assert res.status == "FAILURE" and "without meeting an object" in res.reason
+    res = vtbt_harness.run_tree({"tree": "t", "root": {"parallel": [
+        {"skill": "open_gripper", "outputs": {}},
+        {"skill": "wait_for", "params": {"condition": "{opened} == 1", "timeout_s": 0.5}},
+    ]}}, robot="kinova_gen3_2f85", blackboard={"opened": 0})
+    assert res.status == "FAILURE" and "still false after 0.5 s (opened=0)" in res.reason
+
+
+def test_look_at_writes_rgb_and_metric_depth(vtbt_harness):
+    res = vtbt_harness.run_skill("look_at", params={"camera": "overhead"}, robot="gen3_table")
+    assert res.status == "SUCCESS"
+    frame = res.outputs["frame"]
+    assert res.outputs["rgb"].shape == (480, 640, 3) and res.outputs["rgb"].std() > 5
+    # most pixels see the table, 1.2 m below the camera along the optical axis
+    assert abs(float(np.median(frame.depth_m)) - 1.2) < 0.005
+    assert np.allclose(frame.X_WC[:3, 2], [0, 0, -1], atol=1e-6)  # optical axis looks down

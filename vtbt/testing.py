@@ -60,7 +60,9 @@ class Harness:
         self.rate_hz = rate_hz
         self.max_time_s = max_time_s
 
-    def _backend(self, backend: str | Backend | None) -> Backend:
+    def _backend(self, backend: str | Backend | None, robot: str | None = None) -> Backend:
+        if robot is not None:  # a robot means the embedded simulator unless a backend is named
+            return make_backend(backend if isinstance(backend, str) else "mujoco", robot=robot)
         b = backend or self.backend
         return make_backend(b) if isinstance(b, str) else b
 
@@ -73,8 +75,12 @@ class Harness:
         max_time_s: float | None = None,
         rate_hz: float | None = None,
         seed: int | None = 0,
+        robot: str | None = None,
     ) -> HarnessResult:
-        """Tick one skill with the given inputs until it finishes; returns its outputs by port."""
+        """Tick one skill with the given inputs until it finishes; returns its outputs by port.
+
+        ``robot`` (a robot or setup under robots/) runs it on that robot in MuJoCo.
+        """
         cls = get_skill(skill)
         if cls is None:
             raise VtbtError(f"unknown skill {skill!r}")
@@ -90,7 +96,7 @@ class Harness:
         if cls.outputs:
             node["outputs"] = {k: "{" + k + "}" for k in cls.outputs}
         doc = {"tree": f"test_{skill}", "root": node}
-        res = self._run_doc(doc, inputs, backend, max_time_s, rate_hz, seed)
+        res = self._run_doc(doc, inputs, self._backend(backend, robot), max_time_s, rate_hz, seed)
         res.outputs = {k: res.blackboard[f"/{k}"] for k in cls.outputs if f"/{k}" in res.blackboard}
         return res
 
@@ -102,8 +108,14 @@ class Harness:
         max_time_s: float | None = None,
         rate_hz: float | None = None,
         seed: int | None = 0,
+        robot: str | None = None,
     ) -> HarnessResult:
-        """Run a tree given as a file path, YAML text or a dict; outputs are the root scope's keys."""
+        """Run a tree given as a file path, YAML text or a dict; outputs are the root scope's keys.
+
+        The robot is ``robot``, else the tree's ``robot:`` (on MuJoCo unless ``backend`` says otherwise).
+        """
+        if robot is not None:
+            backend = self._backend(backend, robot)
         if isinstance(tree, dict):
             return self._run_doc(tree, blackboard or {}, backend, max_time_s, rate_hz, seed)
         if os.path.isfile(tree):
@@ -121,6 +133,8 @@ class Harness:
     def _run_path(self, path: str, bb: dict[str, Any], backend: Any, max_time_s: Any, rate_hz: Any,
                   seed: Any) -> HarnessResult:
         tree = load_tree(path, provided=set(bb))
+        if backend is None and tree.file.robot:
+            backend = self._backend(None, tree.file.robot)
         r = run(tree, self._backend(backend), rate_hz=rate_hz or self.rate_hz, max_time_s=max_time_s or self.max_time_s,
                 seed=seed, blackboard=bb)
         top = {k[1:]: v for k, v in r.blackboard.items() if k.count("/") == 1}
