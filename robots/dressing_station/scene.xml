@@ -9,7 +9,7 @@
     <geom name="frame" type="box" pos="-0.1 0 0.4" size="0.08 0.5 0.4" rgba="0.3 0.3 0.35 1"/>
     <site name="left_mount" pos="0 0.35 0.8"/>
     <site name="right_mount" pos="0 -0.35 0.8"/>
-    <!-- RealSense D435-like over the workspace -->
-    <camera name="overhead" pos="0.6 0 2.0" xyaxes="0 -1 0 1 0 0" fovy="58"/>
+    <!-- RealSense D435 colour stream (fx = fy = 615 px at 640 x 480) over the workspace -->
+    <camera name="overhead" pos="0.6 0 2.0" xyaxes="0 -1 0 1 0 0" fovy="42.66"/>
   </worldbody>
 </mujoco>

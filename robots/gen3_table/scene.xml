@@ -16,7 +16,7 @@
             condim="4"/>
     </body>
     <site name="place_target" pos="0.45 0.2 0.0005" size="0.03 0.03 0.0005" type="box" rgba="0.2 0.6 0.2 0.6"/>
-    <!-- RealSense D435-like: 58 deg vertical field of view, 1.2 m above the table looking down -->
-    <camera name="overhead" pos="0.45 0 1.2" xyaxes="0 -1 0 1 0 0" fovy="58"/>
+    <!-- RealSense D435 colour stream at 640 x 480: fx = fy = 615 px (42.66 deg vertical), 1.2 m above the table -->
+    <camera name="overhead" pos="0.45 0 1.2" xyaxes="0 -1 0 1 0 0" fovy="42.66"/>
   </worldbody>
 </mujoco>

@@ -8,7 +8,9 @@
   and inertias from the same description; geometry is primitive (capsules, boxes).
   Joint limits from the user guide: 2, 4, 6 are limited to +-128.9, +-147.8, +-120.3 deg (Kinova's
   URDF), the others are continuous on the robot and limited to +-2 pi here.
-  Gripper: 85 mm stroke (2 x 42.5 mm), pads 18.6 x 14.3 mm of gel (GelSight Mini sensing area).
+  Gripper: 85 mm stroke (2 x 42.5 mm), pads 18.6 x 14.3 mm of gel (GelSight Mini sensing area), each
+  with an orthographic camera behind it for the simulated tactile image; each finger's geoms are in
+  their own geom group (4 left, 5 right) so its tactile render can hide them.
 -->
 <mujoco model="kinova_gen3_2f85">
   <compiler angle="radian" autolimits="true"/>
@@ -21,7 +23,9 @@
     </default>
     <default class="gripper">
       <geom contype="1" conaffinity="1" condim="4" friction="1.0 0.01 0.001" solref="0.004 1" solimp="0.95 0.99 0.001" rgba="0.15 0.15 0.15 1"/>
-      <joint type="slide" axis="0 1 0" range="0 0.0425" damping="2" armature="0.01"/>
+      <joint type="slide" axis="0 1 0" range="0 0.0425" damping="2" armature="0.01" solreflimit="0.002 1"/>
+      <!-- GelSight-Mini-sized gel: softer contact, so the gel takes the indentation -->
+      <default class="gel"><geom type="box" solref="0.01 1" solimp="0.9 0.99 0.002" rgba="0.85 0.65 0.2 1"/></default>
     </default>
   </default>
   <worldbody>
@@ -65,16 +69,19 @@
                       <body name="left_finger" pos="0 0 0.1">
                         <inertial pos="0 0.012 0.05" mass="0.05" diaginertia="2e-5 2e-5 1e-5"/>
                         <joint name="left_finger_joint"/>
-                        <geom name="left_finger_link" type="box" pos="0 0.0125 0.03" size="0.0125 0.0075 0.03"/>
-                        <geom name="left_pad" type="box" pos="0 0.0025 0.0493" size="0.00715 0.0025 0.0093" rgba="0.85 0.65 0.2 1"/>
+                        <geom name="left_finger_link" type="box" pos="0 0.0125 0.03" size="0.0125 0.0075 0.03" group="4"/>
+                        <geom name="left_pad" class="gel" pos="0 0.0025 0.0493" size="0.00715 0.0025 0.0093" group="4"/>
                         <site name="left_pad_center" pos="0 0 0.0493" euler="1.5707963267949 0 0"/>
+                        <!-- the gel's camera: 6 mm behind the gel surface, image 320 px along the finger, 240 across -->
+                        <camera name="left_pad_cam" pos="0 0.006 0.0493" xyaxes="0 0 1 1 0 0" projection="orthographic" fovy="0.0143"/>
                       </body>
                       <body name="right_finger" pos="0 0 0.1">
                         <inertial pos="0 -0.012 0.05" mass="0.05" diaginertia="2e-5 2e-5 1e-5"/>
                         <joint name="right_finger_joint" axis="0 -1 0"/>
-                        <geom name="right_finger_link" type="box" pos="0 -0.0125 0.03" size="0.0125 0.0075 0.03"/>
-                        <geom name="right_pad" type="box" pos="0 -0.0025 0.0493" size="0.00715 0.0025 0.0093" rgba="0.85 0.65 0.2 1"/>
+                        <geom name="right_finger_link" type="box" pos="0 -0.0125 0.03" size="0.0125 0.0075 0.03" group="5"/>
+                        <geom name="right_pad" class="gel" pos="0 -0.0025 0.0493" size="0.00715 0.0025 0.0093" group="5"/>
                         <site name="right_pad_center" pos="0 0 0.0493" euler="-1.5707963267949 0 0"/>
+                        <camera name="right_pad_cam" pos="0 -0.006 0.0493" xyaxes="0 0 1 -1 0 0" projection="orthographic" fovy="0.0143"/>
                       </body>
                     </body>
                   </body>
@@ -86,9 +93,6 @@
       </body>
     </body>
   </worldbody>
-  <contact>
-    <exclude body1="left_finger" body2="right_finger"/>
-  </contact>
   <actuator>
     <motor name="joint_1" joint="joint_1" ctrlrange="-39 39"/>
     <motor name="joint_2" joint="joint_2" ctrlrange="-39 39"/>

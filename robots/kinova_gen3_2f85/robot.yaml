@@ -29,5 +29,17 @@ parts:
     max_force_n: 117
     speed_m_s: 0.1       # 2F-85: 20-150 mm/s
     max_speed_m_s: 0.15
-  left_pad: {type: tactile, site: left_pad_center, rate_hz: 30}
-  right_pad: {type: tactile, site: right_pad_center, rate_hz: 30}
+  left_pad:               # GelSight-Mini-like: 240 x 320 image, 7 x 9 markers (docs/tactile.md)
+    type: tactile
+    camera: left_pad_cam
+    pad_geom: left_pad
+    hide_group: 4
+    rate_hz: 30
+    gel: {stiffness_n_per_m3: 1.0e8, max_indent_m: 0.0015, marker_gain_px_per_n: 3.0, marker_max_px: 14.0, noise_std: 1.5}
+  right_pad:
+    type: tactile
+    camera: right_pad_cam
+    pad_geom: right_pad
+    hide_group: 5
+    rate_hz: 30
+    gel: {stiffness_n_per_m3: 1.0e8, max_indent_m: 0.0015, marker_gain_px_per_n: 3.0, marker_max_px: 14.0, noise_std: 1.5, seed: 1}

@@ -60,7 +60,7 @@ class GripperConfig:
     max_speed_m_s: float = 0.15
     kp: float = 3000.0  # N/m per finger
     kd: float = 30.0
-    min_object_m: float = 0.002  # narrower than this when stalled = closed on nothing
+    min_object_m: float = 0.0003  # narrower than this when stalled = closed on nothing (cloth is ~0.5 mm)
 
 
 @dataclass

@@ -219,13 +219,13 @@ class GripperController:
 
     def __init__(self, cfg: GripperConfig):
         self.cfg = cfg
-        self.target = cfg.max_width_m
+        self.target = self.aim = cfg.max_width_m
         self.speed = cfg.speed_m_s
         self.force = cfg.force_n
         self.ref: np.ndarray | None = None
         self.status = MotionStatus(state="succeeded")
         self.grasping = False
-        self.stall_s = 0.0
+        self.stall_s = self.still_s = 0.0
         self.width = 0.0
         self.width_rate = 0.0
         self.applied = 0.0
@@ -240,10 +240,12 @@ class GripperController:
         if self.status.state == "running":
             self.status.state, self.status.reason = "aborted", "superseded by a new command"
         self.target = float(np.clip(width_m, 0.0, cfg.max_width_m))
+        # a grasp aims past closed, so the finger force reaches its ceiling on thin things (cloth) too
+        self.aim = -2.0 * self.force / cfg.kp if grasp else self.target
         self.speed = float(np.clip(speed_m_s, 1e-3, cfg.max_speed_m_s))
         self.force = float(np.clip(force_n, 0.0, cfg.max_force_n))
         self.grasping = grasp
-        self.stall_s = 0.0
+        self.stall_s = self.still_s = 0.0
         self.status = MotionStatus()
         return self.status
 
@@ -251,7 +253,7 @@ class GripperController:
         cfg = self.cfg
         if self.ref is None:
             self.ref = q.copy()
-        half = self.target / 2
+        half = self.aim / 2
         step = self.speed / 2 * dt
         self.ref = self.ref + np.clip(half - self.ref, -step, step)
         f = np.clip(cfg.kp * (self.ref - q) - cfg.kd * dq, -self.force, self.force)
@@ -261,19 +263,21 @@ class GripperController:
         pressing = np.all(np.abs(f) >= 0.95 * self.force) and self.force > 0
         stalled = abs(self.width_rate) < 2e-3
         self.stall_s = self.stall_s + dt if (stalled and pressing) else 0.0
+        self.still_s = self.still_s + dt if stalled else 0.0
         self.held = bool(self.stall_s > 0.05 and self.applied > 0 and self.width > cfg.min_object_m)
         st = self.status
         if st.state == "running":
             at_ref = np.all(np.abs(self.ref - half) < 1e-9)
             if self.held and self.grasping:
                 st.state, st.reason = "succeeded", f"holding an object {self.width * 1e3:.1f} mm wide at {self.applied:.1f} N"
+            elif self.grasping and self.width <= cfg.min_object_m and stalled and self.stall_s > 0.05:
+                st.state, st.reason = "aborted", f"closed to {self.width * 1e3:.1f} mm without meeting an object"
             elif at_ref and abs(self.width - self.target) < 1.5e-3 and stalled:
                 if self.grasping:
                     st.state, st.reason = "aborted", f"closed to {self.width * 1e3:.1f} mm without meeting an object"
                 else:
                     st.state, st.reason = "succeeded", f"at {self.width * 1e3:.1f} mm"
-            elif at_ref and self.stall_s > 0.2:
-                st.state = "succeeded" if not self.grasping else "succeeded"
-                st.reason = f"blocked at {self.width * 1e3:.1f} mm (target {self.target * 1e3:.1f} mm)"
+            elif at_ref and self.still_s > 0.3 and not self.grasping:
+                st.state, st.reason = "succeeded", f"blocked at {self.width * 1e3:.1f} mm (target {self.target * 1e3:.1f} mm)"
             st.info["width_m"] = self.width
         return f

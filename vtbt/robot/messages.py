@@ -41,6 +41,8 @@ class CameraFrame:
     depth_m: np.ndarray | None  # H x W float32 metres along the optical axis, None if not captured
     K: np.ndarray  # 3x3 intrinsics (pixels)
     X_WC: np.ndarray  # camera pose in world; optical frame: x right, y down, z forward
+    segmentation: np.ndarray | None = None  # H x W int32 object ids, -1 = nothing
+    objects: dict[int, str] = field(default_factory=dict)  # object id -> name (bodies; flexes as "flex:NAME")
 
 
 @dataclass(frozen=True)

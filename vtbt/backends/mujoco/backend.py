@@ -15,10 +15,11 @@ import mujoco
 import numpy as np
 
 from ...errors import VtbtError
-from ...robot.config import ArmConfig, CameraConfig, GripperConfig, SetupConfig, load_setup
+from ...robot.config import ArmConfig, CameraConfig, GripperConfig, SensorConfig, SetupConfig, load_setup
 from ...robot.robot import Robot
 from ..base import Backend, register_backend
 from .parts import MujocoArm, MujocoCamera, MujocoGripper
+from .sensors import MujocoTactile, MujocoTouch
 from .scene import compose, mjcf_prefix
 
 # Used when no robot and no scene is given: a floor and a block, so a run exercises real stepping.
@@ -92,9 +93,15 @@ class MujocoBackend(Backend):
                     parts[full] = MujocoGripper(full, cfg, self.model, self.data, pre)
                 elif isinstance(cfg, CameraConfig):
                     parts[full] = MujocoCamera(full, cfg, self.model, self.data, pre)
+                elif isinstance(cfg, SensorConfig) and cfg.type == "tactile":
+                    parts[full] = MujocoTactile(full, cfg.settings, self.model, self.data, pre)
+                elif isinstance(cfg, SensorConfig) and cfg.type == "touch":
+                    parts[full] = MujocoTouch(full, cfg.settings, self.model, self.data, pre)
         for pname, cfg in self.setup.parts.items():
             if isinstance(cfg, CameraConfig):
                 parts[pname] = MujocoCamera(pname, cfg, self.model, self.data)
+            elif isinstance(cfg, SensorConfig) and cfg.type == "touch":
+                parts[pname] = MujocoTouch(pname, cfg.settings, self.model, self.data, "")
         self.controllers = [p for p in parts.values() if hasattr(p, "control")]
         self.robot = Robot(self.setup.name, parts)
 

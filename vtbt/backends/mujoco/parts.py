@@ -137,24 +137,51 @@ class MujocoCamera:
         f = 0.5 * cfg.height / np.tan(fovy / 2)
         self.K = np.array([[f, 0, (cfg.width - 1) / 2], [0, f, (cfg.height - 1) / 2], [0, 0, 1.0]])
         self._renderer: Any = None
+        self._frame: CameraFrame | None = None
+        self.option = mujoco.MjvOption()
+        self.option.geomgroup[:] = 1  # every geom group, the fingers' (4, 5) included
+        m = model
+        self.objects = {i: m.body(i).name for i in range(m.nbody)}
+        self.objects.update({10000 + i: "flex:" + m.flex(i).name for i in range(m.nflex)})
 
-    def capture(self, depth: bool = True) -> CameraFrame:
+    def capture(self, depth: bool = True, segmentation: bool = False) -> CameraFrame:
+        """A frame at the camera's rate: within 1 / rate_hz of the last one, that one again."""
+        f = self._frame
+        if (f is not None and self.data.time - f.stamp_s < 1.0 / self.cfg.rate_hz - 1e-9
+                and (f.depth_m is not None or not depth) and (f.segmentation is not None or not segmentation)):
+            return f
         if self._renderer is None:
             self._renderer = mujoco.Renderer(self.model, self.height, self.width)
         r, d = self._renderer, self.data
-        r.update_scene(d, camera=self.cam_id)
+        r.update_scene(d, camera=self.cam_id, scene_option=self.option)
         rgb = r.render().copy()
-        depth_m = None
+        depth_m = seg = None
         if depth:
             r.enable_depth_rendering()
-            r.update_scene(d, camera=self.cam_id)
+            r.update_scene(d, camera=self.cam_id, scene_option=self.option)
             depth_m = r.render().astype(np.float32)
             r.disable_depth_rendering()
+        if segmentation:
+            r.enable_segmentation_rendering()
+            r.update_scene(d, camera=self.cam_id, scene_option=self.option)
+            ids = r.render()
+            r.disable_segmentation_rendering()
+            seg = self._object_ids(ids[..., 0], ids[..., 1])
         X_WC = np.eye(4)
         X_WC[:3, 3] = d.cam_xpos[self.cam_id]
         # MuJoCo cameras look along -z with y up; the optical frame looks along +z with y down
         X_WC[:3, :3] = d.cam_xmat[self.cam_id].reshape(3, 3) @ np.diag([1.0, -1.0, -1.0])
-        return CameraFrame(d.time, rgb, depth_m, self.K.copy(), X_WC)
+        self._frame = CameraFrame(d.time, rgb, depth_m, self.K.copy(), X_WC, seg, self.objects if seg is not None else {})
+        return self._frame
+
+    def _object_ids(self, objid: np.ndarray, objtype: np.ndarray) -> np.ndarray:
+        """Per pixel: the body of a geom, 10000 + flex id for cloth, -1 for nothing."""
+        out = np.full(objid.shape, -1, np.int32)
+        geom = objtype == int(mujoco.mjtObj.mjOBJ_GEOM)
+        out[geom] = self.model.geom_bodyid[objid[geom]]
+        flex = objtype == int(mujoco.mjtObj.mjOBJ_FLEX)
+        out[flex] = 10000 + objid[flex]
+        return out
 
     def close(self) -> None:
         if self._renderer is not None:

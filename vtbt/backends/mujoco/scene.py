@@ -65,6 +65,8 @@ def compose(setup: SetupConfig) -> mujoco.MjModel:
     except ValueError as e:
         raise VtbtError(f"MuJoCo cannot load scene {setup.scene}: {e}") from None
     spec.option.timestep = 1.0 / setup.control_hz
+    # tactile cameras sit millimetres behind their gel: the near clip plane must be closer still
+    spec.visual.map.znear = min(spec.visual.map.znear, 1e-4)
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
     for m in setup.mounts:
         try:

@@ -1,0 +1,4 @@
+name: cloth_pinch
+scene: scene.xml
+robots:
+  - {robot: ../../../robots/kinova_gen3_2f85, mount: arm_mount}

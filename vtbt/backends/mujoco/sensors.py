@@ -1,0 +1,132 @@
+"""Simulated senses in MuJoCo: GelSight-like tactile pads and binary touch arrays.
+
+Both are read at their own rate: a read within ``1 / rate_hz`` of the last frame returns that
+frame again (with its stamp), so a 50 Hz tree and a 500 Hz control loop never render more than
+the sensor would deliver.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import mujoco
+import numpy as np
+
+from ...errors import VtbtError
+from ...robot.messages import TactileFrame, TouchArray
+from .gelsight import GelConfig, GelSightModel
+
+
+def _id(model: mujoco.MjModel, kind: mujoco.mjtObj, name: str, what: str) -> int:
+    i = mujoco.mj_name2id(model, kind, name)
+    if i < 0:
+        raise VtbtError(f"the MuJoCo model has no {what} '{name}'")
+    return i
+
+
+class MujocoTactile:
+    """An optical tactile pad: depth seen from behind the gel -> indentation -> shaded image + markers.
+
+    Settings (robot.yaml, ``type: tactile``): ``camera`` (the orthographic camera behind the gel),
+    ``pad_geom``, ``hide_group`` (the geom group of this finger, hidden from its own view),
+    ``rate_hz``, and ``gel:`` with the :class:`GelConfig` gains.
+    """
+
+    def __init__(self, name: str, settings: dict[str, Any], model: mujoco.MjModel, data: mujoco.MjData, prefix: str):
+        self.name, self.model, self.data = name, model, data
+        try:
+            self.cfg = GelConfig.from_settings(dict(settings.get("gel", {})))
+        except (TypeError, ValueError) as e:
+            raise VtbtError(f"tactile part '{name}': {e}") from None
+        self.rate_hz = float(settings.get("rate_hz", 30.0))
+        self.cam = _id(model, mujoco.mjtObj.mjOBJ_CAMERA, prefix + settings["camera"], "camera")
+        self.pad = _id(model, mujoco.mjtObj.mjOBJ_GEOM, prefix + settings["pad_geom"], "geom")
+        if model.cam_projection[self.cam] != mujoco.mjtProjection.mjPROJ_ORTHOGRAPHIC:
+            raise VtbtError(f"tactile part '{name}': camera '{settings['camera']}' must be orthographic")
+        self.cfg.m_per_px = float(model.cam_fovy[self.cam]) / self.cfg.height
+        self.gel = GelSightModel(self.cfg)
+        self.option = mujoco.MjvOption()
+        self.option.geomgroup[:] = 1
+        self.option.geomgroup[int(settings.get("hide_group", 4))] = 0
+        self.option.sitegroup[:] = 0  # sites, cameras, lights are markers, not matter
+        self.option.flexgroup[:] = 1
+        self.option.flags[mujoco.mjtVisFlag.mjVIS_STATIC] = 1
+        self._renderer: Any = None
+        self._frame: TactileFrame | None = None
+        self.last_indentation: np.ndarray | None = None
+
+    def forces(self) -> tuple[float, np.ndarray, bool]:
+        """(normal force pressing the gel, shear in image (u, v) axes, whether cloth touches), N."""
+        m, d = self.model, self.data
+        R = d.cam_xmat[self.cam].reshape(3, 3)  # columns: camera x, y, z in world
+        total = np.zeros(3)
+        cloth = False
+        f6 = np.zeros(6)
+        for i in range(d.ncon):
+            c = d.contact[i]
+            if c.geom[0] != self.pad and c.geom[1] != self.pad:
+                continue
+            mujoco.mj_contactForce(m, d, i, f6)
+            fw = c.frame.reshape(3, 3).T @ f6[:3]  # on geom2, world frame
+            total += fw if c.geom[1] == self.pad else -fw
+            cloth = cloth or bool(c.flex[0] >= 0 or c.flex[1] >= 0)
+        normal = float(total @ R[:, 2])  # object pushes the gel toward its camera (+z)
+        shear = np.array([total @ R[:, 0], -(total @ R[:, 1])])  # image u = camera x, v = -camera y
+        return max(normal, 0.0), shear, cloth
+
+    def surface(self) -> np.ndarray:
+        """Distance (m) of whatever faces the gel, from the gel surface, per pixel."""
+        if self._renderer is None:
+            self._renderer = mujoco.Renderer(self.model, self.cfg.height, self.cfg.width)
+            self._renderer.enable_depth_rendering()
+        r = self._renderer
+        r.update_scene(self.data, camera=self.cam, scene_option=self.option)
+        return r.render() - self.cfg.camera_gap_m
+
+    def read(self) -> TactileFrame:
+        now = self.data.time
+        f = self._frame
+        if f is not None and now - f.stamp_s < 1.0 / self.rate_hz - 1e-9:
+            return f
+        normal, shear, cloth = self.forces()
+        ind = self.gel.indentation(self.surface(), normal, cloth)
+        img, markers, disp = self.gel.render(ind, shear)
+        self.last_indentation = ind
+        self._frame = TactileFrame(now, img, markers, disp, normal, shear, normal > self.cfg.contact_force_n)
+        return self._frame
+
+    def close(self) -> None:
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
+
+
+class MujocoTouch:
+    """N binary touch sensors: MuJoCo ``touch`` sensors on sites, thresholded (0.01 N default).
+
+    Settings (``type: touch``): ``sensors`` (touch sensor names), ``threshold_n``, ``rate_hz``.
+    """
+
+    def __init__(self, name: str, settings: dict[str, Any], model: mujoco.MjModel, data: mujoco.MjData, prefix: str):
+        self.name, self.model, self.data = name, model, data
+        names = list(settings.get("sensors", []))
+        if not names:
+            raise VtbtError(f"touch part '{name}' lists no sensors")
+        ids = [_id(model, mujoco.mjtObj.mjOBJ_SENSOR, prefix + n, "sensor") for n in names]
+        for n, i in zip(names, ids):
+            if model.sensor_type[i] != mujoco.mjtSensor.mjSENS_TOUCH:
+                raise VtbtError(f"touch part '{name}': sensor '{n}' is not a touch sensor")
+        self.adr = np.array([model.sensor_adr[i] for i in ids])
+        self.names = tuple(names)
+        self.threshold = float(settings.get("threshold_n", 0.01))
+        self.rate_hz = float(settings.get("rate_hz", 100.0))
+        self._frame: TouchArray | None = None
+
+    def read(self) -> TouchArray:
+        now = self.data.time
+        f = self._frame
+        if f is not None and now - f.stamp_s < 1.0 / self.rate_hz - 1e-9:
+            return f
+        force = self.data.sensordata[self.adr].copy()
+        self._frame = TouchArray(now, force > self.threshold, force, self.names)
+        return self._frame
