@@ -89,12 +89,15 @@ def cmd_run(ns: argparse.Namespace) -> int:
     sets = _parse_sets(ns.set or [])
     tree = load_tree(ns.tree, provided=set(sets))
     opts: dict[str, Any] = {"scene": ns.scene} if ns.scene else {}
+    if ns.recording:
+        opts["recording"] = ns.recording
     robot = ns.robot or tree.file.robot
-    if robot:
+    if robot and ns.backend != "replay":
         opts["robot"] = robot
     backend = make_backend(ns.backend, **opts)
     log_dir = ns.record or os.path.join("runs", f"{tree.name}-{time.strftime('%Y%m%d-%H%M%S')}")
-    res = run(tree, backend, rate_hz=ns.rate, max_time_s=ns.max_time, seed=ns.seed, log_dir=log_dir, blackboard=sets)
+    res = run(tree, backend, rate_hz=ns.rate, max_time_s=ns.max_time, seed=ns.seed, log_dir=log_dir, blackboard=sets,
+              record=bool(ns.record))
     line = f"{res.status}: '{tree.name}' after {res.ticks} ticks, {res.sim_s:.3f} s robot time ({res.wall_s:.2f} s wall)"
     if res.failed_node:
         line += f"\n  failed: {res.failed_node}: {res.reason}"
@@ -214,13 +217,15 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("run", help="run a tree on a backend")
     p.add_argument("tree")
-    p.add_argument("--backend", default="mujoco", help="mujoco (default), mock or wall")
+    p.add_argument("--backend", default="mujoco", help="mujoco (default), replay, mock or wall")
     p.add_argument("--robot", help="robot or setup under robots/ (default: the tree's 'robot:')")
     p.add_argument("--scene", help="MJCF scene for the mujoco backend (no robot)")
+    p.add_argument("--recording", metavar="DIR", help="for --backend replay: a folder written by --record")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--rate", type=float, help="tick rate in Hz (default: the tree's tick_hz or 20)")
     p.add_argument("--max-time", type=float, help="halt after this many robot-clock seconds")
-    p.add_argument("--record", metavar="DIR", help="write the run's log here (default runs/TREE-TIME/)")
+    p.add_argument("--record", metavar="DIR", help="record every sensor stream, robot state, command and the event "
+                   "log here (without it: only the event log, in runs/TREE-TIME/)")
     p.add_argument("--set", action="append", metavar="KEY=VALUE", help="blackboard value before the first tick")
     p.set_defaults(fn=cmd_run)
 

@@ -19,6 +19,8 @@ class CloseGripper(MotionSkill):
         "force_n": Param("float", 40.0, "grip force per finger", range=(0.0, None)),
         "speed_m_s": Param("float", 0.05, "closing speed", range=(0.001, 1.0)),
         "timeout_s": Param("float", 5.0, "FAILURE if nothing is held by then", range=(0.0, None)),
+        "expect_object": Param("bool", True, "false: SUCCESS once the fingers stop, held or not (cloth: let "
+                               "the tactile pads confirm)"),
     }
     outputs = {
         "width_m": Port("float", "opening when the object was held"),
@@ -27,6 +29,15 @@ class CloseGripper(MotionSkill):
 
     def start(self):
         return self.part.grasp(self.p["force_n"], self.p["speed_m_s"])
+
+    def update(self):
+        st = self.motion
+        if not self.p["expect_object"] and st is not None and st.state == "aborted" and "without meeting" in st.reason:
+            self.finished(st)  # closed fully: for thin cloth that is a grasp too
+            from py_trees.common import Status
+
+            return Status.SUCCESS
+        return super().update()
 
     def finished(self, status) -> None:
         st = self.part.state()

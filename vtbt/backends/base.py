@@ -89,5 +89,5 @@ def backend_names() -> list[str]:
 
 
 def _load_builtin() -> None:
-    from . import mock, wall  # noqa: F401
+    from . import mock, replay, wall  # noqa: F401
     from .mujoco import backend  # noqa: F401

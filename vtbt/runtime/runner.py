@@ -95,6 +95,7 @@ def run(
     log_dir: str | None = None,
     blackboard: dict[str, Any] | None = None,
     log_events: bool = True,
+    record: bool = False,
 ) -> RunResult:
     """Tick ``tree`` on ``backend`` until the root finishes, a signal arrives or a limit is hit.
 
@@ -102,6 +103,8 @@ def run(
         rate_hz: tick rate; default the tree's ``tick_hz`` or 20 Hz.
         max_time_s: robot-clock seconds after which the run is HALTED.
         log_dir: where ``events.jsonl`` goes; None keeps events in memory (``RunResult.events``).
+        record: also write every sensor stream, robot state and command to ``log_dir``
+            (:mod:`vtbt.runtime.recorder`).
         blackboard: values set before the first tick (keys without the leading '/').
     """
     rate = rate_hz or tree.tick_hz or 20.0
@@ -126,6 +129,7 @@ def run(
     monitor = Monitor(sink, lambda: backend.clock.now_s())
     status, failed, reason = "HALTED", "", ""
     ticks = 0
+    recorder = None
     wall0 = time.monotonic()
     root = None
     try:
@@ -135,6 +139,14 @@ def run(
         bt = py_trees.trees.BehaviourTree(root)
         if log_events:
             attach(root, monitor)
+        if record and log_dir is not None and backend.robot is not None:
+            from .recorder import Recorder
+
+            recorder = Recorder(log_dir, backend.robot, {"tree": tree.name, "file": tree.file.path, "rate_hz": rate,
+                                                         "seed": seed, **backend.describe()})
+            for p in backend.robot.parts.values():
+                if hasattr(p, "on_command"):
+                    p.on_command = recorder.command
         monitor.write({"event": "start", "tree": tree.name, "file": tree.file.path, "rate_hz": rate, "seed": seed,
                        "nodes": tree.node_count, "time": time.strftime("%Y-%m-%dT%H:%M:%S%z"), **backend.describe()})
         try:
@@ -158,6 +170,8 @@ def run(
                     status = "ERROR"
                     break
                 monitor.flush()
+                if recorder is not None:
+                    recorder.tick(backend.clock.now_s())
                 s = root.status
                 if s is Status.SUCCESS or s is Status.FAILURE:
                     status = s.name
@@ -191,6 +205,11 @@ def run(
         monitor.write(summary)
         if sink is not None:
             sink.close()
+        if recorder is not None:
+            recorder.close()
+            for p in backend.robot.parts.values():
+                if hasattr(p, "on_command"):
+                    p.on_command = None
         with contextlib.suppress(Exception):
             backend.close()
     return RunResult(status=status, ticks=ticks, sim_s=summary["sim_s"], wall_s=summary["wall_s"],

@@ -25,8 +25,16 @@ def _ids(model: mujoco.MjModel, kind: mujoco.mjtObj, names: list[str], what: str
     return out
 
 
+def _emit(part: Any, command: str, **args: Any) -> None:
+    """Tell a recorder (if one listens) what was commanded."""
+    if part.on_command is not None:
+        part.on_command(part.data.time, part.name, command, args)
+
+
 class MujocoArm:
     """An arm whose control loop runs inside the lockstep simulation."""
+
+    on_command: Any = None
 
     def __init__(self, name: str, cfg: ArmConfig, model: mujoco.MjModel, data: mujoco.MjData, mjcf: str, prefix: str):
         self.name, self.cfg, self.model, self.data = name, cfg, model, data
@@ -69,23 +77,28 @@ class MujocoArm:
         return self.kinematics.ik(X_WT, self.q() if q0 is None else q0)
 
     def move_joints(self, q_goal: np.ndarray, speed_scale: float = 1.0) -> MotionStatus:
+        _emit(self, "move_joints", q_goal=q_goal, speed_scale=speed_scale)
         return self.ctrl.command(JointMove(np.asarray(q_goal, float), speed_scale), self.data.time, self.q())
 
     def move_linear(self, X_WT: np.ndarray, speed_m_s: float | None = None, speed_rad_s: float | None = None) -> MotionStatus:
         cmd = LinearMove(np.asarray(X_WT, float), speed_m_s or self.cfg.linear_speed_m_s,
                          speed_rad_s or self.cfg.angular_speed_rad_s)
+        _emit(self, "move_linear", X_WT=cmd.X_WT_goal, speed_m_s=cmd.speed_m_s, speed_rad_s=cmd.speed_rad_s)
         return self.ctrl.command(cmd, self.data.time, self.q())
 
     def impedance(self, X_WT: np.ndarray, stiffness: tuple[float, float] | None = None) -> MotionStatus:
+        _emit(self, "impedance", X_WT=X_WT, stiffness=stiffness)
         return self.ctrl.command(ImpedanceHold(np.asarray(X_WT, float), stiffness), self.data.time, self.q())
 
     def stream(self, X_WT: np.ndarray) -> MotionStatus:
+        _emit(self, "stream", X_WT=X_WT)
         if self.ctrl.mode == "stream" and self.ctrl.status.state == "running":
             self.ctrl.refresh(X_WT, self.data.time)
             return self.ctrl.status
         return self.ctrl.command(StreamTarget(np.asarray(X_WT, float)), self.data.time, self.q())
 
     def stop(self, reason: str = "stop requested") -> None:
+        _emit(self, "stop", reason=reason)
         self.ctrl.command(Stop(reason), self.data.time, self.q())
 
     def wrench(self) -> np.ndarray:
@@ -93,6 +106,8 @@ class MujocoArm:
 
 
 class MujocoGripper:
+    on_command: Any = None
+
     def __init__(self, name: str, cfg: GripperConfig, model: mujoco.MjModel, data: mujoco.MjData, prefix: str):
         self.name, self.cfg, self.model, self.data = name, cfg, model, data
         self.max_width_m = cfg.max_width_m
@@ -112,12 +127,15 @@ class MujocoGripper:
         return GripperState(self.data.time, c.width, c.width_rate, c.applied, c.held)
 
     def open(self, speed_m_s: float | None = None) -> MotionStatus:
+        _emit(self, "open", speed_m_s=speed_m_s)
         return self.ctrl.command(self.cfg.max_width_m, speed_m_s or self.cfg.speed_m_s, self.cfg.max_force_n, False)
 
     def close_to(self, width_m: float, speed_m_s: float | None = None, force_n: float | None = None) -> MotionStatus:
+        _emit(self, "close_to", width_m=width_m, speed_m_s=speed_m_s, force_n=force_n)
         return self.ctrl.command(width_m, speed_m_s or self.cfg.speed_m_s, force_n or self.cfg.force_n, False)
 
     def grasp(self, force_n: float | None = None, speed_m_s: float | None = None) -> MotionStatus:
+        _emit(self, "grasp", force_n=force_n, speed_m_s=speed_m_s)
         return self.ctrl.command(0.0, speed_m_s or self.cfg.speed_m_s, force_n or self.cfg.force_n, True)
 
     def stop(self) -> None:
