@@ -27,3 +27,13 @@ def test_bench_trees_match_in_shape():
         ours = sum(1 for _ in load_tree(p).build().iterate())
     bare = sum(1 for _ in bench.bare_tree(300, True).iterate())
     assert ours == bare
+
+
+def test_robot_and_senses_benchmarks_print_their_figures(capsys):
+    from vtbt.bench import robot, senses
+
+    assert robot.main(["--ik", "5", "--steps", "20", "--sim-s", "0.5"]) == 0
+    assert senses.main(["--frames", "3"]) == 0
+    out = capsys.readouterr().out
+    for figure in ("IK", "control step (joint", "real-time factor", "tactile frame 240x320", "RGB-D 480x640"):
+        assert figure in out

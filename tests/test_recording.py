@@ -89,3 +89,19 @@ def test_replay_refuses_to_move(recorded, vtbt_harness):
     root, _ = recorded
     res = vtbt_harness.run_skill("move_joints", inputs={"q": [0.0] * 7}, backend=ReplayBackend(recording=str(root)))
     assert res.status == "FAILURE" and "replayed from a recording" in res.reason
+
+
+def test_show_sensors_writes_a_contact_sheet(recorded, tmp_path):
+    import subprocess
+    import sys
+
+    root, _ = recorded
+    out = tmp_path / "sheet.png"
+    p = subprocess.run([sys.executable, "-m", "vtbt.cli", "show-sensors", str(root), "-o", str(out), "--moments", "3"],
+                       capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0, p.stderr
+    img = cv2.imread(str(out))
+    assert img.shape[0] == 3 * 240 and img.shape[1] >= 2 * 320  # three moments, both pads
+    assert not list(tmp_path.glob("*.tmp-*"))
+    p = subprocess.run([sys.executable, "-m", "vtbt.cli", "show-sensors", str(tmp_path)], capture_output=True, text=True)
+    assert p.returncode == 2 and "not a recording" in p.stderr

@@ -115,6 +115,14 @@ def cmd_log(ns: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_show_sensors(ns: argparse.Namespace) -> int:
+    from .runtime.contact_sheet import write_contact_sheet
+
+    out = ns.output or os.path.join(ns.recording, "sensors.png")
+    print(f"wrote {write_contact_sheet(ns.recording, out, ns.moments)}")
+    return 0
+
+
 def cmd_skills(ns: argparse.Namespace) -> int:
     from .bt.registry import all_skills, import_problems
 
@@ -198,6 +206,10 @@ def cmd_bench(ns: argparse.Namespace) -> int:
         from .bench import robot as bench_robot
 
         return bench_robot.main([])
+    if ns.what == "senses":
+        from .bench import senses as bench_senses
+
+        return bench_senses.main([])
     raise VtbtError(f"unknown benchmark {ns.what!r}")
 
 
@@ -233,12 +245,18 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("run", help="run directory or events.jsonl")
     p.set_defaults(fn=cmd_log)
 
+    p = sub.add_parser("show-sensors", help="a PNG contact sheet of a recording's cameras, depth and tactile pads")
+    p.add_argument("recording", help="a folder written by 'vtbt run --record DIR'")
+    p.add_argument("-o", "--output", help="PNG to write (default DIR/sensors.png)")
+    p.add_argument("--moments", type=int, default=4, help="rows: evenly spaced moments of the run")
+    p.set_defaults(fn=cmd_show_sensors)
+
     p = sub.add_parser("skills", help="list registered skills, or show one")
     p.add_argument("name", nargs="?")
     p.set_defaults(fn=cmd_skills)
 
     p = sub.add_parser("bench", help="benchmarks that print figures")
-    p.add_argument("what", choices=["tree", "robot"])
+    p.add_argument("what", choices=["tree", "robot", "senses"])
     p.add_argument("--nodes", type=int, default=1000)
     p.add_argument("--ticks", type=int, default=200)
     p.add_argument("--repeats", type=int, default=7)

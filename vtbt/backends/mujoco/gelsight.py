@@ -89,6 +89,8 @@ class GelSightModel:
         r = np.hypot((uu - w / 2) / w, (vv - h / 2) / h)
         vign = 1.0 - 0.25 * r**2
         self.background = np.stack([c * vign for c in cfg.base_rgb], -1).astype(np.float32)
+        self.shade_matrix = np.hstack([cfg.shading_gain * self.lights,
+                                       np.full((3, 1), -18.0 / cfg.max_indent_m)]).astype(np.float32)
         # sensor noise: a bank of frames drawn once, picked and shifted at random per frame
         # (drawing 230k normals per frame would cost more than the rest of the model)
         self.noise = (cfg.noise_std * self.rng.standard_normal((8, h, w, 3), dtype=np.float32)
@@ -132,13 +134,10 @@ class GelSightModel:
         gy = cv2.Sobel(hmap, cv2.CV_32F, 0, 1, ksize=3, scale=k)
         inv = 1.0 / np.sqrt(1.0 + gx * gx + gy * gy)  # membrane normal (gx, gy, 1) normalised
         nx, ny, nz1 = gx * inv, gy * inv, inv - 1.0
-        dark = (18.0 / cfg.max_indent_m) * np.minimum(hmap, cfg.max_indent_m)  # pressed gel looks darker
-        g = cfg.shading_gain
-        chans = []
-        for c in range(3):
-            lx, ly, lz = self.lights[c]
-            chans.append(self.background[..., c] + g * (lx * nx + ly * ny + lz * nz1) - dark)
-        img = cv2.merge(chans)
+        dark = np.minimum(hmap, cfg.max_indent_m)
+        # per pixel, one 3x4 product: RGB = gain * L (nx, ny, nz - 1) - 18 * indent / max + background
+        img = cv2.transform(cv2.merge([nx, ny, nz1, dark]), self.shade_matrix)
+        img += self.background
         # markers: displacement follows the shear traction, spread over the indentation
         m0 = self.markers0
         small = cv2.resize(hmap, (cfg.width // 8, cfg.height // 8), interpolation=cv2.INTER_AREA)
@@ -153,7 +152,11 @@ class GelSightModel:
         markers = m0 + disp
         if self.noise is not None:
             k, du, dv = self.rng.integers(0, 8), self.rng.integers(0, cfg.width), self.rng.integers(0, cfg.height)
-            img += np.roll(self.noise[k], (dv, du), axis=(0, 1))
+            n = self.noise[k]  # a random cyclic shift of a stored noise frame
+            img[dv:, du:] += n[: cfg.height - dv, : cfg.width - du]
+            img[:dv, du:] += n[cfg.height - dv:, : cfg.width - du]
+            img[dv:, :du] += n[: cfg.height - dv, cfg.width - du:]
+            img[:dv, :du] += n[cfg.height - dv:, cfg.width - du:]
             markers = markers + self.rng.normal(0.0, 0.05, markers.shape).astype(np.float32)
         out = np.clip(img, 0, 255).astype(np.uint8)
         for u, v in markers:
