@@ -17,8 +17,10 @@ from vtbt.errors import VtbtError
 from vtbt.robot.messages import MotionStatus
 
 
-class MotionSkill(Skill):
-    part_param = "arm"  # the param naming the robot part this skill drives
+class PartSkill(Skill):
+    """A skill that uses one robot part, named by a param, checked against an interface at setup."""
+
+    part_param = "arm"  # the param naming the robot part this skill uses
     part_kind: Any = None  # the interface it must satisfy
 
     def setup(self, **kwargs: Any) -> None:
@@ -27,6 +29,8 @@ class MotionSkill(Skill):
             raise VtbtError(f"skill '{self.skill_name}' needs a robot: run with --robot or set 'robot:' in the tree")
         self.part = robot.part(self.p[self.part_param], self.part_kind)
 
+
+class MotionSkill(PartSkill):
     def start(self) -> MotionStatus:
         raise NotImplementedError
 

@@ -1,17 +1,17 @@
-from typing import Any
-
 from py_trees.common import Status
 
+from skills.common.motion import PartSkill
 from vtbt.bt.ports import Param, Port
 from vtbt.bt.registry import register_skill
-from vtbt.bt.skill import Skill
-from vtbt.errors import VtbtError
 from vtbt.robot.interfaces import Camera
 
 
 @register_skill("look_at")
-class LookAt(Skill):
+class LookAt(PartSkill):
     """Capture one frame from ``camera``; SUCCESS with the image, depth and intrinsics written."""
+
+    part_param = "camera"
+    part_kind = Camera
 
     params = {
         "camera": Param("str", "camera", "robot part"),
@@ -23,13 +23,8 @@ class LookAt(Skill):
         "frame": Port("any", "the whole CameraFrame (intrinsics K, pose X_WC, stamp)"),
     }
 
-    def setup(self, **kwargs: Any) -> None:
-        if self.ctx.robot is None:
-            raise VtbtError("skill 'look_at' needs a robot with a camera: run with --robot")
-        self.camera = self.ctx.robot.part(self.p["camera"], Camera)
-
     def update(self) -> Status:
-        f = self.camera.capture(depth=self.p["depth"])
+        f = self.part.capture(depth=self.p["depth"])
         self.write("rgb", f.rgb)
         if f.depth_m is not None:
             self.write("depth_m", f.depth_m)

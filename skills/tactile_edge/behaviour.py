@@ -1,23 +1,23 @@
-from typing import Any
-
 import numpy as np
 from py_trees.common import Status
 
+from skills.common.motion import PartSkill
 from vtbt.bt.ports import Param, Port
 from vtbt.bt.registry import register_skill
-from vtbt.bt.skill import Skill
-from vtbt.errors import VtbtError
 from vtbt.perception.tactile import contact_mask, edge_pose, ssim
 from vtbt.robot.interfaces import TactileSensor
 
 
 @register_skill("tactile_edge")
-class TactileEdge(Skill):
+class TactileEdge(PartSkill):
     """Compare the pad's image with the empty-pad ``reference``: SSIM, contact region, edge pose.
 
     SUCCESS with the outputs written; FAILURE only when ``require_edge`` is set and no straight edge
     crosses the pad (no cloth, or the pad is fully covered).
     """
+
+    part_param = "pad"
+    part_kind = TactileSensor
 
     params = {
         "pad": Param("str", "left_pad", "tactile part"),
@@ -36,14 +36,9 @@ class TactileEdge(Skill):
         "edge_angle_deg": Port("float", "edge angle to the across-finger axis"),
     }
 
-    def setup(self, **kwargs: Any) -> None:
-        if self.ctx.robot is None:
-            raise VtbtError("skill 'tactile_edge' needs a robot with a tactile pad")
-        self.pad = self.ctx.robot.part(self.p["pad"], TactileSensor)
-
     def update(self) -> Status:
         ref = self.read("reference")
-        img = self.pad.read().image
+        img = self.part.read().image
         mask = contact_mask(img, ref, self.p["threshold"])
         e = edge_pose(mask, self.p["m_per_px"])
         self.write("ssim", ssim(ref, img))

@@ -39,13 +39,14 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import Diagnostic, TreeLoadError
-from . import nodes, yamlsrc
+from .. import yamlsrc
+from . import nodes
 from .expr import Expr, ExprError, compile_expr
 from .ports import Literal, Param, Port, parse_ref
 from .registry import get_skill
 from .skill import _STORAGE, BoundExpr, RunContext, Skill
 from .types import compatible, get_type, known_types
-from .yamlsrc import LList, LMap, Mark
+from ..yamlsrc import LList, LMap, Mark
 
 COMPOSITES = {
     "sequence": ("sequence", True),

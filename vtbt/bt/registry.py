@@ -45,8 +45,8 @@ def discover() -> None:
     if _discovered:
         return
     _discovered = True
-    try:
-        import skills as pkg
+    try:  # found by name, like a plugin: the registry does not depend on any skill
+        pkg = importlib.import_module("skills")
     except ImportError:  # pragma: no cover - vtbt installed without the skills package
         pkg = None
     if pkg is not None:

@@ -15,8 +15,8 @@ from typing import Any
 
 import numpy as np
 
-from ..bt import yamlsrc
-from ..bt.yamlsrc import LList, LMap, Mark
+from .. import yamlsrc
+from ..yamlsrc import LList, LMap, Mark
 from ..errors import Diagnostic, TreeLoadError, VtbtError
 
 ROBOTS_DIR = Path(__file__).resolve().parents[2] / "robots"
