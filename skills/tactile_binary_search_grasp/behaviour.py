@@ -1,0 +1,162 @@
+"""Algorithm 1 of the T-shirt paper (Sec. III-C): find a cloth edge by binary search with touch.
+
+1. With empty fingers, close to ``w - delta``, ``w``, ``w + delta`` and keep the three tactile
+   images; ``threshold = min(ssim(T_w, T_w-delta), ssim(T_w, T_w+delta))``: how similar two
+   no-cloth images are, self-calibrated on this sensor, this lighting, this noise.
+2. While ``|x_right - x_left| > interval``: go to the midpoint, close to ``w``, take ``I_t``;
+   ``ssim(I_t, T_w) > threshold`` means nothing between the fingers (``x_left = mid``), otherwise
+   cloth (``x_right = mid``); release.
+3. ``x_grasp = x_right``: the probe nearest the edge that still holds cloth.
+
+One deviation, a ``margin`` (default 0.005) subtracted from the threshold: when the empty-pad
+images differ only by independent sensor noise, ``min`` of two noise samples still lies above a
+third about one time in three, so an empty probe would read as cloth that often. Empty-vs-empty
+SSIM scatters by ~0.0006 here; a cloth probe falls to 0.5-0.9.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Iterator
+
+import numpy as np
+from py_trees.common import Status
+
+from skills.common.poses import pose
+from vtbt.bt.ports import Param, Port
+from vtbt.bt.registry import register_skill
+from vtbt.bt.skill import Skill
+from vtbt.errors import VtbtError
+from vtbt.perception.tactile import ssim
+from vtbt.robot.interfaces import Arm, Gripper, TactileSensor
+from vtbt.robot.messages import MotionStatus
+
+
+@register_skill("tactile_binary_search_grasp")
+class TactileBinarySearchGrasp(Skill):
+    """Binary-search the cloth edge between ``x_left`` (no cloth) and ``x_right`` (cloth) by
+    closing the gripper and comparing tactile images by SSIM (T-shirt paper, Algorithm 1).
+
+    SUCCESS with ``x_grasp`` once the interval is below ``interval_m`` (the gripper is left open
+    at the last probe); FAILURE if a motion fails, or if the search ends with no probe ever
+    holding cloth when ``verify_right`` is set and ``x_right`` itself senses none.
+    """
+
+    params = {
+        "arm": Param("str", "arm", "robot part that moves"),
+        "gripper": Param("str", "gripper", "robot part that closes"),
+        "pad": Param("str", "left_pad", "tactile part used for detection"),
+        "close_width_m": Param("float", 0.0008, "w: the probing width, under the cloth's thickness", range=(0.0, 0.1)),
+        "delta_frac": Param("float", 0.002, "delta as a fraction of the full opening (the paper: 0.2 %)",
+                            range=(0.0, 0.1)),
+        "force_n": Param("float", 10.0, "finger force ceiling while probing", range=(0.0, None)),
+        "interval_m": Param("float", 0.01, "stop when x_left and x_right are this close (the paper: 1 cm)",
+                            range=(1e-4, None)),
+        "settle_s": Param("float", 0.3, "wait after closing before the tactile image is taken", range=(0.0, None)),
+        "speed_m_s": Param("float", 0.05, "speed along the search line", range=(0.001, 1.0)),
+        "verify_right": Param("bool", True, "probe x_right first and fail if it holds no cloth"),
+        "margin": Param("float", 0.005, "subtracted from the calibrated threshold (see the module docstring)",
+                        range=(0.0, 1.0)),
+        "timeout_s": Param("float", 120.0, "FAILURE if the search takes longer", range=(0.0, None)),
+    }
+    inputs = {
+        "x_left": Port("vec3", "a tool position sure to hold no cloth (world, m)"),
+        "x_right": Port("vec3", "a tool position sure to hold cloth"),
+        "rpy_deg": Port("vec3", "tool orientation along the search line", default=[0.0, 90.0, 0.0]),
+    }
+    outputs = {
+        "x_grasp": Port("vec3", "grasp position next to the edge"),
+        "threshold": Port("float", "the self-calibrated SSIM threshold"),
+        "probes": Port("int", "closures made while searching"),
+    }
+
+    def setup(self, **kwargs: Any) -> None:
+        robot = self.ctx.robot
+        if robot is None:
+            raise VtbtError("skill 'tactile_binary_search_grasp' needs a robot")
+        self.arm = robot.part(self.p["arm"], Arm)
+        self.grip = robot.part(self.p["gripper"], Gripper)
+        self.pad = robot.part(self.p["pad"], TactileSensor)
+
+    def initialise(self) -> None:
+        super().initialise()
+        self.deadline = self.clock_s() + self.p["timeout_s"]
+        self.steps = self._search()
+        self.waiting: MotionStatus | None = None
+        self.until = -1.0
+        self.error = ""
+
+    # -- the algorithm, as a generator that yields while a motion runs ------------------------
+    def _move(self, x: np.ndarray) -> Iterator[None]:
+        yield from self._wait(self.arm.move_linear(pose(x, self.rpy), speed_m_s=self.p["speed_m_s"]))
+
+    def _close(self, width: float) -> Iterator[None]:
+        yield from self._wait(self.grip.close_to(width, force_n=self.p["force_n"]))
+        self.until = self.clock_s() + self.p["settle_s"]
+        yield  # let the gel settle, then the caller reads the pad
+
+    def _wait(self, st: MotionStatus) -> Iterator[None]:
+        self.waiting = st
+        yield
+        if st.state == "aborted":
+            raise VtbtError(st.reason)
+
+    def _image(self) -> np.ndarray:
+        return self.pad.read().image
+
+    def _search(self) -> Iterator[None]:
+        xl, xr = np.asarray(self.read("x_left"), float), np.asarray(self.read("x_right"), float)
+        self.rpy = self.read("rpy_deg")
+        w = self.p["close_width_m"]
+        delta = self.p["delta_frac"] * self.grip.max_width_m
+        yield from self._wait(self.grip.open())
+        yield from self._move(xl)
+        images = {}
+        for name, width in (("minus", w - delta), ("w", w), ("plus", w + delta)):  # lines 1-3
+            yield from self._close(max(width, 0.0))
+            images[name] = self._image()
+        T_w = images["w"]
+        threshold = min(ssim(T_w, images["minus"]), ssim(T_w, images["plus"])) - self.p["margin"]  # line 4
+        self.write("threshold", threshold)
+        yield from self._wait(self.grip.open())  # line 5
+        probes = 0
+        if self.p["verify_right"]:
+            yield from self._move(xr)
+            yield from self._close(w)
+            probes += 1
+            if ssim(self._image(), T_w) > threshold:
+                raise VtbtError(f"x_right {np.round(xr, 3).tolist()} holds no cloth: the search range is wrong")
+            yield from self._wait(self.grip.open())
+        while np.linalg.norm(xr - xl) > self.p["interval_m"] + 1e-9:  # line 6
+            mid = 0.5 * (xl + xr)
+            yield from self._move(mid)  # line 7
+            yield from self._close(w)  # line 8
+            probes += 1
+            if ssim(self._image(), T_w) > threshold:  # line 9: like the empty pad
+                xl = mid
+            else:
+                xr = mid
+            yield from self._wait(self.grip.open())  # line 14
+        self.write("x_grasp", xr)  # line 16
+        self.write("probes", probes)
+
+    def update(self) -> Status:
+        if self.clock_s() > self.deadline:
+            self.arm.stop("search timed out")
+            return self.fail(f"timed out after {self.p['timeout_s']:g} s")
+        if self.waiting is not None and not self.waiting.done:
+            return Status.RUNNING
+        if self.clock_s() < self.until:
+            return Status.RUNNING
+        self.waiting = None
+        try:
+            next(self.steps)
+        except StopIteration:
+            return Status.SUCCESS
+        except VtbtError as e:
+            return self.fail(str(e))
+        return Status.RUNNING
+
+    def terminate(self, new_status: Status) -> None:
+        if new_status is Status.INVALID and self.waiting is not None and not self.waiting.done:
+            self.arm.stop("halted by the tree")
+            self.grip.stop()
