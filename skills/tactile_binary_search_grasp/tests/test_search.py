@@ -7,7 +7,6 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from vtbt.backends.mujoco.backend import MujocoBackend
 
 ROBOT = Path(__file__).resolve().parents[3] / "robots" / "kinova_gen3_2f85"
 
@@ -38,7 +37,7 @@ def cloth_setup(folder: Path, columns: int) -> float:
 def test_search_converges_to_the_edge_within_1cm(columns, tmp_path, vtbt_harness):
     edge = cloth_setup(tmp_path, columns)
     x_left, x_right = [edge - 0.05, 0.0, 0.42], [edge + 0.03, 0.0, 0.42]
-    res = vtbt_harness.run_skill("tactile_binary_search_grasp", backend=MujocoBackend(robot=str(tmp_path)),
+    res = vtbt_harness.run_skill("tactile_binary_search_grasp", robot=str(tmp_path),
                                  inputs={"x_left": x_left, "x_right": x_right}, max_time_s=120)
     assert res.status == "SUCCESS", res.reason
     x = np.asarray(res.outputs["x_grasp"])
@@ -49,6 +48,6 @@ def test_search_converges_to_the_edge_within_1cm(columns, tmp_path, vtbt_harness
 
 def test_a_range_without_cloth_fails_clearly(tmp_path, vtbt_harness):
     edge = cloth_setup(tmp_path, 9)
-    res = vtbt_harness.run_skill("tactile_binary_search_grasp", backend=MujocoBackend(robot=str(tmp_path)),
+    res = vtbt_harness.run_skill("tactile_binary_search_grasp", robot=str(tmp_path),
                                  inputs={"x_left": [edge - 0.06, 0, 0.42], "x_right": [edge - 0.03, 0, 0.42]})
     assert res.status == "FAILURE" and "holds no cloth" in res.reason
