@@ -37,3 +37,14 @@ def test_robot_and_senses_benchmarks_print_their_figures(capsys):
     out = capsys.readouterr().out
     for figure in ("IK", "control step (joint", "real-time factor", "tactile frame 240x320", "RGB-D 480x640"):
         assert figure in out
+
+
+def test_force_tracking_benchmark_prints_its_figure():
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    script = Path(__file__).parent / "bench" / "force_tracking.py"
+    p = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stderr
+    assert "per-step update (Eq. 3 + Eq. 4" in p.stdout and "median" in p.stdout

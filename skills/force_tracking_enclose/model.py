@@ -1,0 +1,225 @@
+"""Force-tracking enclose (T-shirt paper, Sec. III-D/E, Algorithm 2): the numerical core.
+
+- :class:`TactileField` ``N_o``: an MLP (3 hidden layers of 256) from a 2-D gripper position in
+  the hanger plane to the 2-D shear force the tactile pad measures there, trained on a position-force
+  dataset ``D`` sampled on a 1 cm grid (:func:`train_field`; validation on linearly interpolated
+  points, as the paper does).
+- Eq. 3 (:func:`fit_affine`): ``A, b = argmin sum_j ||A N_o(x_j) + b - F_j||`` over the forces measured
+  so far: linear least squares, solved in closed form, only once >= 6 measurements exceed 0.2 N.
+- Eq. 4 (:func:`shift_trajectory`): ``w = argmin sum_{j>t} ||N_t(M x_j^d + w) - F_j^d||`` by gradient
+  through the (differentiable) field; ``M = I`` by default (the paper's stable choice), a full
+  affine ``M`` optionally.
+- :class:`ForceTracker`: Algorithm 2's loop, one call per waypoint.
+
+No py_trees and no robot here: numbers in, numbers out.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import torch
+from torch import nn
+
+
+class TactileField(nn.Module):
+    """``N_o``: position (m, hanger plane) -> shear force (N). Inputs are normalised inside."""
+
+    def __init__(self, hidden: int = 256, layers: int = 3):
+        super().__init__()
+        dims = [2] + [hidden] * layers
+        mods: list[nn.Module] = []
+        for a, b in zip(dims, dims[1:]):
+            mods += [nn.Linear(a, b), nn.Tanh()]
+        mods.append(nn.Linear(hidden, 2))
+        self.net = nn.Sequential(*mods)
+        self.register_buffer("x_mean", torch.zeros(2))
+        self.register_buffer("x_scale", torch.ones(2))
+        self.register_buffer("f_scale", torch.ones(1))
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        return self.net((x - self.x_mean) / self.x_scale) * self.f_scale
+
+    def numpy(self, x: np.ndarray) -> np.ndarray:
+        with torch.no_grad():
+            return self(torch.as_tensor(np.asarray(x), dtype=torch.float32)).numpy().astype(float)
+
+
+def interpolated_validation(X: np.ndarray, F: np.ndarray, k: int = 4) -> tuple[np.ndarray, np.ndarray]:
+    """``k`` points linearly interpolated between every other consecutive sample (the paper), where
+    those two samples are grid neighbours (not across the end of a grid row)."""
+    xs, fs = [], []
+    if len(X) < 3:
+        return np.zeros((0, 2)), np.zeros((0, 2))
+    step = np.median(np.linalg.norm(np.diff(X, axis=0), axis=1))
+    for i in range(0, len(X) - 2, 2):
+        if np.linalg.norm(X[i + 2] - X[i]) > 2.5 * step:
+            continue
+        for a in np.linspace(0, 1, k + 2)[1:-1]:
+            xs.append((1 - a) * X[i] + a * X[i + 2])
+            fs.append((1 - a) * F[i] + a * F[i + 2])
+    return np.array(xs), np.array(fs)
+
+
+@dataclass
+class TrainReport:
+    train_rmse_n: float
+    val_rmse_n: float
+    epochs: int
+    history: list[tuple[int, float, float]] = field(default_factory=list)
+
+
+def train_field(X: np.ndarray, F: np.ndarray, *, epochs: int = 1500, lr: float = 2e-3, seed: int = 0,
+                progress: bool = False) -> tuple[TactileField, TrainReport]:
+    """Fit ``N_o`` to the dataset ``D = (X, F)``; keeps the weights of the best validation error."""
+    torch.manual_seed(seed)
+    X, F = np.asarray(X, float), np.asarray(F, float)
+    model = TactileField()
+    model.x_mean.copy_(torch.as_tensor(X.mean(0), dtype=torch.float32))
+    model.x_scale.copy_(torch.as_tensor(X.std(0) + 1e-6, dtype=torch.float32))
+    model.f_scale.fill_(float(np.abs(F).max()) + 1e-6)
+    Xv, Fv = interpolated_validation(X, F)
+    xt, ft = torch.as_tensor(X, dtype=torch.float32), torch.as_tensor(F, dtype=torch.float32)
+    xv, fv = torch.as_tensor(Xv, dtype=torch.float32), torch.as_tensor(Fv, dtype=torch.float32)
+    opt = torch.optim.Adam(model.parameters(), lr=lr)
+    sched = torch.optim.lr_scheduler.CosineAnnealingLR(opt, epochs)
+    best, best_state = float("inf"), None
+    report = TrainReport(0.0, 0.0, epochs)
+    bar = None
+    if progress:
+        from tqdm import tqdm  # noqa: PLC0415 - only for the command line
+
+        bar = tqdm(total=epochs, desc="tactile field", unit="epoch")
+    for ep in range(epochs):
+        opt.zero_grad()
+        loss = ((model(xt) - ft) ** 2).mean()
+        loss.backward()
+        opt.step()
+        sched.step()
+        if ep % 25 == 0 or ep == epochs - 1:
+            with torch.no_grad():
+                val = float(((model(xv) - fv) ** 2).mean().sqrt()) if len(xv) else float(loss.detach().sqrt())
+            report.history.append((ep, float(loss.detach().sqrt()), val))
+            if val < best:
+                best, best_state = val, {k: v.clone() for k, v in model.state_dict().items()}
+        if bar:
+            bar.update(1)
+    if bar:
+        bar.close()
+    model.load_state_dict(best_state)
+    with torch.no_grad():
+        report.train_rmse_n = float(((model(xt) - ft) ** 2).mean().sqrt())
+    report.val_rmse_n = best
+    return model.eval(), report
+
+
+def fit_affine(No: TactileField, X_run: np.ndarray, F_run: np.ndarray, *, min_points: int = 6,
+               min_force_n: float = 0.2, nominal: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, bool]:
+    """Eq. 3. Returns (A, b, active); inactive (identity) until enough informative measurements.
+
+    ``nominal``: ``N_o(X_run)`` if the caller already has it (the tracker keeps it per waypoint).
+    """
+    X_run, F_run = np.asarray(X_run, float), np.asarray(F_run, float)
+    if len(F_run) == 0 or int(np.sum(np.linalg.norm(F_run, axis=1) > min_force_n)) < min_points:
+        return np.eye(2), np.zeros(2), False
+    P = No.numpy(X_run) if nominal is None else np.asarray(nominal)  # nominal predictions
+    Phi = np.hstack([P, np.ones((len(P), 1))])  # F ~ [P 1] [A^T; b^T]
+    sol, *_ = np.linalg.lstsq(Phi, F_run, rcond=None)
+    return sol[:2].T, sol[2], True
+
+
+def shift_trajectory(No: TactileField, A: np.ndarray, b: np.ndarray, X_d: np.ndarray, F_d: np.ndarray, *,
+                     w0: np.ndarray | None = None, affine: bool = False, iters: int = 8,
+                     max_shift_m: float = 0.1, h: float = 1e-4) -> tuple[np.ndarray, np.ndarray, float, float]:
+    """Eq. 4 over the remaining demonstration ``X_d, F_d``: returns (M, w, error before, after).
+
+    Minimises the paper's objective, the mean force-tracking error ``||N_t(M x + w) - F^d||`` (N)
+    predicted by ``N_t = A N_o + b``, by Gauss-Newton on the field's Jacobian with iteratively
+    reweighted least squares (weights 1 / ||r_j|| turn the squared problem into the sum of norms)
+    and a backtracking line search. The Jacobian comes from one batched evaluation of the network
+    at the points and their small shifts, so a step costs a few forward passes (the control loop's
+    budget), warm-started from the last step's ``w``.
+    """
+    X_d, F_d = np.asarray(X_d, float), np.asarray(F_d, float)
+    n = len(X_d)
+    A, b = np.asarray(A, float), np.asarray(b, float)
+    p = np.concatenate([np.eye(2).ravel(), np.zeros(2) if w0 is None else np.asarray(w0, float)])
+    free = np.arange(6) if affine else np.arange(4, 6)
+
+    def points(q: np.ndarray) -> np.ndarray:
+        return X_d @ q[:4].reshape(2, 2).T + q[4:]
+
+    def residuals(batch: np.ndarray) -> np.ndarray:
+        return No.numpy(batch) @ A.T + b
+
+    def cost(r: np.ndarray) -> float:
+        return float(np.linalg.norm(r - F_d, axis=1).mean())
+
+    before = cost(residuals(X_d))
+    r = residuals(points(p)) - F_d
+    best = cost(r + F_d)
+    for _ in range(iters):
+        # one batch: the points, then the points moved by h along each free parameter
+        batch = [points(p)]
+        for k in free:
+            q = p.copy()
+            q[k] += h
+            batch.append(points(q))
+        out = residuals(np.concatenate(batch)).reshape(len(batch), n, 2)
+        r = out[0] - F_d
+        J = np.stack([(out[i + 1] - out[0]) / h for i in range(len(free))], axis=-1)  # n x 2 x k
+        wts = 1.0 / np.maximum(np.linalg.norm(r, axis=1), 1e-3)
+        H = np.einsum("n,nik,nil->kl", wts, J, J) + 1e-9 * np.eye(len(free))
+        g = np.einsum("n,nik,ni->k", wts, J, r)
+        step = -np.linalg.solve(H, g)
+        prev = best
+        for frac in (1.0, 0.5, 0.25, 0.1):  # backtracking: keep only steps that lower the cost
+            q = p.copy()
+            q[free] += frac * step
+            q[4:] = np.clip(q[4:], -max_shift_m, max_shift_m)
+            c = cost(residuals(points(q)))
+            if c < best:
+                p, best = q, c
+                break
+        if prev - best < 1e-4 * prev:
+            break  # converged (or no step helps)
+    return p[:4].reshape(2, 2), p[4:].copy(), before, best
+
+
+class ForceTracker:
+    """Algorithm 2, one waypoint at a time: ``next_waypoint(t, x_t, F_t)`` -> ``x_{t+1}``."""
+
+    def __init__(self, No: TactileField, X_d: np.ndarray, F_d: np.ndarray, *, affine: bool = False,
+                 min_points: int = 6, min_force_n: float = 0.2, iters: int = 8):
+        self.No, self.X_d, self.F_d = No, np.asarray(X_d, float), np.asarray(F_d, float)
+        self.affine, self.min_points, self.min_force_n, self.iters = affine, min_points, min_force_n, iters
+        self.X_run: list[np.ndarray] = []
+        self.F_run: list[np.ndarray] = []
+        self.P_run: list[np.ndarray] = []  # N_o at each visited waypoint
+        self.w = np.zeros(2)
+        self.M = np.eye(2)
+        self.A, self.b, self.active = np.eye(2), np.zeros(2), False
+
+    @property
+    def steps(self) -> int:
+        return len(self.X_d)
+
+    def first_waypoint(self) -> np.ndarray:
+        return self.X_d[0].copy()
+
+    def next_waypoint(self, t: int, x_t: np.ndarray, F_t: np.ndarray) -> np.ndarray | None:
+        """Record the force measured at waypoint ``t`` (0-based); the next waypoint, None at the end."""
+        self.X_run.append(np.asarray(x_t, float))
+        self.F_run.append(np.asarray(F_t, float))
+        self.P_run.append(self.No.numpy(np.asarray(x_t, float)[None])[0])
+        if t + 1 >= self.steps:
+            return None
+        if t + 1 < self.min_points:  # the paper: the demonstration's own next point while t < 6
+            return self.X_d[t + 1].copy()
+        self.A, self.b, self.active = fit_affine(self.No, np.array(self.X_run), np.array(self.F_run),
+                                                 min_points=self.min_points, min_force_n=self.min_force_n,
+                                                 nominal=np.array(self.P_run))
+        self.M, self.w, _, _ = shift_trajectory(self.No, self.A, self.b, self.X_d[t + 1:], self.F_d[t + 1:],
+                                                w0=self.w, affine=self.affine, iters=self.iters)
+        return self.M @ self.X_d[t + 1] + self.w

@@ -1,0 +1,93 @@
+"""Eq. 3 and Eq. 4 of the T-shirt paper, numbers in, numbers out, on a field learned from a grid."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from skills.force_tracking_enclose.model import ForceTracker, fit_affine, shift_trajectory, train_field
+
+
+def hanger_field(X: np.ndarray) -> np.ndarray:
+    """A smooth stand-in for the shear a stretched neckline pulls with (N): saturating spring."""
+    x, y = X[:, 0], X[:, 1]
+    fx = -3.0 * np.tanh((x - 0.05) / 0.08) - 0.6 * y / 0.1
+    fy = -2.0 * np.tanh(y / 0.06) + 0.8 * np.sin(x / 0.07)
+    return np.stack([fx, fy], 1)
+
+
+@pytest.fixture(scope="module")
+def nominal():
+    gx, gy = np.meshgrid(np.arange(0.0, 0.21, 0.01), np.arange(-0.02, 0.11, 0.01))  # a 1 cm grid, as D
+    X = np.stack([gx.ravel(), gy.ravel()], 1)
+    No, rep = train_field(X, hanger_field(X), epochs=1500, seed=0)
+    return No, rep, X
+
+
+def test_the_field_learns_the_grid(nominal):
+    No, rep, X = nominal
+    span = np.ptp(hanger_field(X))
+    assert rep.val_rmse_n < 0.03 * span, rep  # interpolated points between grid samples
+    assert rep.train_rmse_n < 0.03 * span
+
+
+def test_eq3_recovers_a_known_affine_distortion_exactly(nominal):
+    No, _, X = nominal
+    A_true, b_true = np.array([[1.3, 0.2], [-0.1, 0.7]]), np.array([0.4, -0.25])
+    Xr = X[::17][:12]
+    Fr = No.numpy(Xr) @ A_true.T + b_true  # a shirt whose field is an affine map of the nominal one
+    A, b, active = fit_affine(No, Xr, Fr)
+    assert active
+    assert np.allclose(A, A_true, atol=1e-5) and np.allclose(b, b_true, atol=1e-5)
+
+
+def test_eq3_waits_for_six_informative_points(nominal):
+    No, _, X = nominal
+    Fr = np.full((8, 2), 0.05)  # all below 0.2 N
+    A, b, active = fit_affine(No, X[:8], Fr)
+    assert not active and np.array_equal(A, np.eye(2)) and np.array_equal(b, np.zeros(2))
+
+
+def demo(No):
+    s = np.linspace(0, 1, 25)
+    X_d = np.stack([0.02 + 0.15 * s, 0.01 + 0.07 * s**2], 1)  # a 1 cm-step sweep up and across
+    return X_d, No.numpy(X_d)  # the demonstration's forces on the trained shirt
+
+
+@pytest.mark.parametrize("A,b,factor", [
+    (np.eye(2), np.array([0.8, -0.5]), 0.5),  # a shirt that pulls harder one way: a shift fixes most
+    (np.array([[1.25, 0.0], [0.0, 0.85]]), np.array([0.3, 0.2]), 0.9),  # stiffer and offset: a shift helps less
+])
+def test_eq4_lowers_the_predicted_tracking_error_on_a_distorted_field(nominal, A, b, factor):
+    No, _, _ = nominal
+    X_d, F_d = demo(No)
+    _, w, before, after = shift_trajectory(No, A, b, X_d, F_d, iters=60)
+    assert after < factor * before, (before, after)
+    assert np.linalg.norm(w) > 1e-3
+
+
+def test_eq4_with_a_full_affine_m_does_at_least_as_well_as_a_shift(nominal):
+    No, _, _ = nominal
+    X_d, F_d = demo(No)
+    A, b = np.array([[1.25, 0.0], [0.0, 0.85]]), np.array([0.3, 0.2])
+    *_, shift_only = shift_trajectory(No, A, b, X_d, F_d, iters=60)
+    M, _, _, with_m = shift_trajectory(No, A, b, X_d, F_d, iters=60, affine=True)
+    assert with_m <= shift_only + 1e-6 and not np.allclose(M, np.eye(2))
+
+
+def test_algorithm_2_tracks_the_demonstrated_forces_better_than_fixed_positions(nominal):
+    No, _, _ = nominal
+    X_d, F_d = demo(No)
+    A, b = np.array([[1.2, 0.1], [0.0, 0.9]]), np.array([0.9, -0.4])
+    true_field = lambda X: No.numpy(np.atleast_2d(X)) @ A.T + b  # noqa: E731 - the new shirt
+    tracker = ForceTracker(No, X_d, F_d)
+    x, errs = tracker.first_waypoint(), []
+    for t in range(tracker.steps):
+        F = true_field(x)[0]
+        errs.append(np.linalg.norm(F - F_d[t]))
+        x = tracker.next_waypoint(t, x, F)
+        if x is None:
+            break
+    fixed = np.linalg.norm(true_field(X_d) - F_d, axis=1)
+    assert tracker.active  # Eq. 3 switched on after six informative points
+    assert np.mean(errs[8:]) < 0.6 * np.mean(fixed[8:]), (np.mean(errs[8:]), np.mean(fixed[8:]))
