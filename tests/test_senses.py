@@ -169,3 +169,15 @@ def test_sensors_run_at_their_own_rate():
         b.step()
     c = pad.read()
     assert c is not a and c.stamp_s - a.stamp_s >= 1 / 30
+
+
+def test_training_after_rendering_in_one_process_does_not_crash():
+    """llvmpipe (EGL on CPU) then triton (torch's optimizers) used to segfault: see backends/mujoco/gl.py."""
+    import subprocess
+    import sys
+
+    code = ("from vtbt.backends.mujoco.backend import MujocoBackend\n"
+            "b = MujocoBackend(robot='gen3_table'); b.start(0); b.robot.parts['overhead'].capture()\n"
+            "import torch; p = torch.zeros(2, requires_grad=True); torch.optim.Adam([p]).step(); print('ok')\n")
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0 and "ok" in p.stdout, p.stderr[-2000:]

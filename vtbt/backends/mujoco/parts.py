@@ -13,6 +13,7 @@ from ...robot.kinematics import IKResult, Kinematics
 from ...robot.messages import (ArmState, CameraFrame, GripperState, ImpedanceHold, JointMove, LinearMove,
                                MotionStatus, Stop, StreamTarget)
 from ...errors import VtbtError
+from .gl import renderer
 
 
 def _ids(model: mujoco.MjModel, kind: mujoco.mjtObj, names: list[str], what: str) -> list[int]:
@@ -169,7 +170,7 @@ class MujocoCamera:
                 and (f.depth_m is not None or not depth) and (f.segmentation is not None or not segmentation)):
             return f
         if self._renderer is None:
-            self._renderer = mujoco.Renderer(self.model, self.height, self.width)
+            self._renderer = renderer(self.model, self.height, self.width)
         r, d = self._renderer, self.data
         r.update_scene(d, camera=self.cam_id, scene_option=self.option)
         rgb = r.render().copy()

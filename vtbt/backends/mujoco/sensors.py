@@ -15,6 +15,7 @@ import numpy as np
 from ...errors import VtbtError
 from ...robot.messages import TactileFrame, TouchArray
 from .gelsight import GelConfig, GelSightModel
+from .gl import renderer
 
 
 def _id(model: mujoco.MjModel, kind: mujoco.mjtObj, name: str, what: str) -> int:
@@ -77,7 +78,7 @@ class MujocoTactile:
     def surface(self) -> np.ndarray:
         """Distance (m) of whatever faces the gel, from the gel surface, per pixel."""
         if self._renderer is None:
-            self._renderer = mujoco.Renderer(self.model, self.cfg.height, self.cfg.width)
+            self._renderer = renderer(self.model, self.cfg.height, self.cfg.width)
             self._renderer.enable_depth_rendering()
         r = self._renderer
         r.update_scene(self.data, camera=self.cam, scene_option=self.option)
