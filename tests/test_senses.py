@@ -181,3 +181,29 @@ def test_training_after_rendering_in_one_process_does_not_crash():
             "import torch; p = torch.zeros(2, requires_grad=True); torch.optim.Adam([p]).step(); print('ok')\n")
     p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
     assert p.returncode == 0 and "ok" in p.stdout, p.stderr[-2000:]
+
+
+def test_labelled_cloth_regions_get_their_own_masks():
+    """The cloth's left strip and right strip, seen by a camera facing it; an occluder hides a corner."""
+    b = MujocoBackend(robot=str(HERE / "cloth_pinch"))
+    b.start(0)
+    for _ in range(250):  # let it hang
+        b.step()
+    cam = b.robot.parts["front"]
+    left = np.arange(0, 4 * 9)  # grid columns 0-3 (vertex id = column * 9 + row)
+    right = np.arange(9 * 9, 13 * 9)  # columns 9-12
+    f = cam.capture(regions={"left": ("cloth", left), "right": ("cloth", right)})
+    cloth = f.segmentation == [k for k, n in f.objects.items() if n == "flex:cloth"][0]
+    L, R = f.regions["left"], f.regions["right"]
+    assert L.sum() > 1000 and R.sum() > 1000
+    assert not (L & R).any() and (L <= cloth).all() and (R <= cloth).all()
+    # each mask lies where its vertices project
+    for mask, ids in ((L, left), (R, right)):
+        pc = (b.data.flexvert_xpos[ids] - f.X_WC[:3, 3]) @ f.X_WC[:3, :3]
+        u = (pc @ f.K.T)[:, 0] / pc[:, 2]
+        us = np.nonzero(mask)[1]
+        assert u.min() - 3 <= us.min() and us.max() <= u.max() + 3
+    # the occluder (in front of the right strip) removes pixels from it
+    occ = f.segmentation == [k for k, n in f.objects.items() if n == "world"][0]
+    assert (occ & cloth).sum() == 0
+    assert np.count_nonzero(occ[:, np.nonzero(R)[1].min():]) > 0  # the occluder does cover part of the strip

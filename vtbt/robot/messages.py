@@ -43,6 +43,7 @@ class CameraFrame:
     X_WC: np.ndarray  # camera pose in world; optical frame: x right, y down, z forward
     segmentation: np.ndarray | None = None  # H x W int32 object ids, -1 = nothing
     objects: dict[int, str] = field(default_factory=dict)  # object id -> name (bodies; flexes as "flex:NAME")
+    regions: dict[str, np.ndarray] = field(default_factory=dict)  # labelled cloth region -> H x W bool mask
 
 
 @dataclass(frozen=True)

@@ -161,14 +161,22 @@ class MujocoCamera:
         self.option.geomgroup[:] = 1  # every geom group, the fingers' (4, 5) included
         m = model
         self.objects = {i: m.body(i).name for i in range(m.nbody)}
-        self.objects.update({10000 + i: "flex:" + m.flex(i).name for i in range(m.nflex)})
+        self.objects.update({10000 + i: "flex:" + (mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_FLEX, i) or str(i))
+                             for i in range(m.nflex)})
 
-    def capture(self, depth: bool = True, segmentation: bool = False) -> CameraFrame:
-        """A frame at the camera's rate: within 1 / rate_hz of the last one, that one again."""
+    def capture(self, depth: bool = True, segmentation: bool = False,
+                regions: dict[str, tuple[str, Any]] | None = None) -> CameraFrame:
+        """A frame at the camera's rate: within 1 / rate_hz of the last one, that one again.
+
+        ``regions``: label -> (flex name, vertex ids) of labelled cloth regions (a gown's collar,
+        its edges); each gets a mask of the pixels where that region is visible.
+        """
         f = self._frame
-        if (f is not None and self.data.time - f.stamp_s < 1.0 / self.cfg.rate_hz - 1e-9
+        if (f is not None and self.data.time - f.stamp_s < 1.0 / self.cfg.rate_hz - 1e-9 and not regions
                 and (f.depth_m is not None or not depth) and (f.segmentation is not None or not segmentation)):
             return f
+        if regions:
+            depth = segmentation = True
         if self._renderer is None:
             self._renderer = renderer(self.model, self.height, self.width)
         r, d = self._renderer, self.data
@@ -190,8 +198,51 @@ class MujocoCamera:
         X_WC[:3, 3] = d.cam_xpos[self.cam_id]
         # MuJoCo cameras look along -z with y up; the optical frame looks along +z with y down
         X_WC[:3, :3] = d.cam_xmat[self.cam_id].reshape(3, 3) @ np.diag([1.0, -1.0, -1.0])
-        self._frame = CameraFrame(d.time, rgb, depth_m, self.K.copy(), X_WC, seg, self.objects if seg is not None else {})
+        masks = {label: self._region_mask(flex, ids, depth_m, seg, X_WC) for label, (flex, ids) in (regions or {}).items()}
+        self._frame = CameraFrame(d.time, rgb, depth_m, self.K.copy(), X_WC, seg,
+                                  self.objects if seg is not None else {}, masks)
         return self._frame
+
+    def _region_mask(self, flex: str, vertex_ids: Any, depth_m: np.ndarray, seg: np.ndarray,
+                     X_WC: np.ndarray, tol_m: float = 0.015) -> np.ndarray:
+        """Pixels showing the triangles of ``flex`` whose vertices all carry the label, not hidden.
+
+        Triangles are projected with the camera model and z-buffered at their mean depth; a pixel
+        counts where the render shows that flex and its depth agrees with the region's.
+        """
+        import cv2
+
+        m, d = self.model, self.data
+        fid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_FLEX, flex)
+        if fid < 0:
+            raise VtbtError(f"no flex '{flex}' for a labelled region")
+        v0, nv = m.flex_vertadr[fid], m.flex_vertnum[fid]
+        e0, ne = m.flex_elemadr[fid], m.flex_elemnum[fid]
+        tri = m.flex_elem[m.flex_elemdataadr[fid]: m.flex_elemdataadr[fid] + 3 * ne].reshape(ne, 3)
+        label = np.zeros(nv, bool)
+        label[np.asarray(vertex_ids, int)] = True
+        tri = tri[label[tri].all(axis=1)]
+        zbuf = np.full(depth_m.shape, np.inf, np.float32)
+        if len(tri):
+            P = d.flexvert_xpos[v0: v0 + nv]
+            R, t = X_WC[:3, :3], X_WC[:3, 3]
+            pc = (P - t) @ R  # optical frame
+            uv = (pc @ self.K.T)[:, :2] / np.maximum(pc[:, 2:3], 1e-6)
+            for a, b, c in tri:
+                z = float(pc[[a, b, c], 2].mean())
+                if z <= 0:
+                    continue
+                pts = uv[[a, b, c]]
+                lo = np.maximum(np.floor(pts.min(0)).astype(int), 0)
+                hi = np.minimum(np.ceil(pts.max(0)).astype(int) + 1, [self.width, self.height])
+                if np.any(hi <= lo):
+                    continue  # off screen
+                layer = np.zeros((hi[1] - lo[1], hi[0] - lo[0]), np.uint8)
+                poly = np.round((pts - lo) * 16).astype(np.int32)  # 4 fractional bits
+                cv2.fillConvexPoly(layer, poly, 1, lineType=cv2.LINE_8, shift=4)
+                win = zbuf[lo[1]:hi[1], lo[0]:hi[0]]
+                np.minimum(win, np.where(layer.astype(bool), z, np.inf), out=win)
+        return (seg == 10000 + fid) & (np.abs(zbuf - depth_m) < tol_m)
 
     def _object_ids(self, objid: np.ndarray, objtype: np.ndarray) -> np.ndarray:
         """Per pixel: the body of a geom, 10000 + flex id for cloth, -1 for nothing."""
