@@ -48,7 +48,8 @@ def test_recording_holds_every_stream_in_plain_files(recorded):
     root, res = recorded
     meta = json.loads((root / "meta.json").read_text())
     assert meta["format"] == "vtbt-recording/1"
-    assert meta["parts"] == {"arm": "arm", "gripper": "gripper", "left_pad": "tactile", "right_pad": "tactile"}
+    assert meta["parts"] == {"arm": "arm", "gripper": "gripper", "left_pad": "tactile", "right_pad": "tactile",
+                             "front": "camera"}
     states = [json.loads(x) for x in (root / "state.jsonl").read_text().splitlines()]
     assert len(states) == res.ticks and len(states[0]["parts"]["arm"]["q"]) == 7
     cmds = [json.loads(x) for x in (root / "commands.jsonl").read_text().splitlines()]
@@ -101,7 +102,7 @@ def test_show_sensors_writes_a_contact_sheet(recorded, tmp_path):
                        capture_output=True, text=True, timeout=120)
     assert p.returncode == 0, p.stderr
     img = cv2.imread(str(out))
-    assert img.shape[0] == 3 * 240 and img.shape[1] >= 2 * 320  # three moments, both pads
+    assert img.shape[0] == 3 * 240 and img.shape[1] >= 2 * 320 + 2 * 320  # three moments: camera, depth, both pads
     assert not list(tmp_path.glob("*.tmp-*"))
     p = subprocess.run([sys.executable, "-m", "vtbt.cli", "show-sensors", str(tmp_path)], capture_output=True, text=True)
     assert p.returncode == 2 and "not a recording" in p.stderr
