@@ -8,6 +8,7 @@ when a start stalls (7-DoF arms have joint-limit minima).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -117,6 +118,9 @@ class Kinematics:
         converged.
         """
         X_WT = np.asarray(X_WT, float)
+        # solve in the base frame: the target moves there once, the loop needs no world transforms
+        X_BT = X_WT if self._base_is_identity else np.linalg.inv(self.X_WB) @ X_WT
+        p_t, R_t = X_BT[:3, 3].copy(), X_BT[:3, :3].copy()
         lo, hi = self.lower, self.upper
         span_lo = np.maximum(lo, -np.pi)
         span_hi = np.minimum(hi, np.pi)
@@ -125,24 +129,31 @@ class Kinematics:
         best: IKResult | None = None
         total = 0
         eye6 = np.eye(6)
+        e = np.empty(6)
+        model, data, fid, LWA = self.model, self.data, self.tool_id, pin.LOCAL_WORLD_ALIGNED
+        jac, place, log3, solve = pin.computeFrameJacobian, pin.updateFramePlacement, pin.log3, np.linalg.solve
+        sqrt = math.sqrt
         for attempt in range(restarts + 1):
             q = start if attempt == 0 else rng.uniform(span_lo, span_hi)
             for it in range(max_iters):
-                X, J = self.fk_jacobian(q)
-                e = pose_error(X_WT, X)
-                pe, re = float(np.linalg.norm(e[:3])), float(np.linalg.norm(e[3:]))
+                J = jac(model, data, q, fid, LWA)  # runs the forward kinematics too
+                M = place(model, data, fid)
+                e[:3] = p_t - M.translation
+                e[3:] = log3(R_t @ M.rotation.T)
+                pe = sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2])
+                re = sqrt(e[3] * e[3] + e[4] * e[4] + e[5] * e[5])
                 total += 1
                 if pe < tol_m and re < tol_rad:
                     return IKResult(q, True, pe, re, total, attempt)
                 lam = damping * min(1.0, pe + re)  # Levenberg-style: damped far away, Gauss-Newton near
-                dq = J.T @ np.linalg.solve(J @ J.T + lam * eye6, e)
+                dq = J.T @ solve(J @ J.T + lam * eye6, e)
                 if posture is not None:  # secondary task in the nullspace
                     N = np.eye(self.nq) - np.linalg.pinv(J) @ J
                     dq += N @ (0.1 * (posture - q))
-                step = np.linalg.norm(dq)
+                step = sqrt(float(dq @ dq))
                 if step > 0.5:
                     dq *= 0.5 / step
-                q = np.clip(q + dq, lo, hi)
+                q = np.minimum(np.maximum(q + dq, lo), hi)
             if best is None or pe + re < best.position_error_m + best.rotation_error_rad:
                 best = IKResult(q, False, pe, re, total, attempt)
         assert best is not None

@@ -49,6 +49,9 @@ class GelConfig:
     marker_max_px: float = 14.0
     noise_std: float = 1.5
     contact_force_n: float = 0.05  # normal force above which the pad reports contact
+    depth_scale: float = 0.5  # the geometry behind the gel is rendered at this fraction of the image size
+    # and upsampled (0.12 mm per sample at 0.5): the gel blurs finer detail anyway, the fabric texture is
+    # added at full resolution, and the GL readback is the frame's largest cost on a CPU
     seed: int = 0
     _rng: np.random.Generator = field(default=None, repr=False)  # type: ignore[assignment]
 

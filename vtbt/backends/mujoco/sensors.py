@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from typing import Any
 
+import cv2
 import mujoco
 import numpy as np
 
@@ -77,12 +78,18 @@ class MujocoTactile:
 
     def surface(self) -> np.ndarray:
         """Distance (m) of whatever faces the gel, from the gel surface, per pixel."""
+        cfg = self.cfg
         if self._renderer is None:
-            self._renderer = renderer(self.model, self.cfg.height, self.cfg.width)
+            h, w = max(8, int(round(cfg.height * cfg.depth_scale))), max(8, int(round(cfg.width * cfg.depth_scale)))
+            self._renderer = renderer(self.model, h, w)
             self._renderer.enable_depth_rendering()
         r = self._renderer
         r.update_scene(self.data, camera=self.cam, scene_option=self.option)
-        return r.render() - self.cfg.camera_gap_m
+        depth = r.render()
+        if depth.shape != (cfg.height, cfg.width):
+            depth = cv2.resize(depth, (cfg.width, cfg.height), interpolation=cv2.INTER_LINEAR)
+        depth -= cfg.camera_gap_m
+        return depth
 
     def read(self) -> TactileFrame:
         now = self.data.time
