@@ -197,6 +197,16 @@ def _describe(cls: Any) -> str:
     return "\n".join(lines)
 
 
+def cmd_train(ns: argparse.Namespace) -> int:
+    from .training import run_trainer, trainers
+
+    if ns.name is None:
+        for name, doc in trainers().items():
+            print(f"{name:<16} {doc}")
+        return 0
+    return run_trainer(ns.name, ns.args)
+
+
 def cmd_bench(ns: argparse.Namespace) -> int:
     from .bench import tree as bench_tree
 
@@ -254,6 +264,11 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("skills", help="list registered skills, or show one")
     p.add_argument("name", nargs="?")
     p.set_defaults(fn=cmd_skills)
+
+    p = sub.add_parser("train", help="training commands (no NAME: list them)")
+    p.add_argument("name", nargs="?")
+    p.add_argument("args", nargs=argparse.REMAINDER, help="the trainer's own options (vtbt train NAME --help)")
+    p.set_defaults(fn=cmd_train)
 
     p = sub.add_parser("bench", help="benchmarks that print figures")
     p.add_argument("what", choices=["tree", "robot", "senses"])

@@ -3,3 +3,5 @@
 This slice ships the numerical core (``model.py``); the skill that drives the arm through the
 enclosing motion comes with the T-shirt scene.
 """
+
+from . import train  # noqa: E402,F401 - registers `vtbt train tactile-field`
