@@ -22,7 +22,6 @@ from __future__ import annotations
 
 from typing import Any, Iterator
 
-import py_trees
 from py_trees import composites, decorators
 from py_trees.behaviour import Behaviour
 from py_trees.common import OneShotPolicy, ParallelPolicy, Status
@@ -199,5 +198,5 @@ def make_run_once(name: str, child: Behaviour) -> Behaviour:
 
 __all__ = [
     "Condition", "Fallback", "ForceFailure", "ForceSuccess", "Inverter", "Parallel", "RateLimit", "Repeat",
-    "Retry", "RunOnce", "Sequence", "SetValues", "Subtree", "Timeout", "py_trees",
+    "Retry", "RunOnce", "Sequence", "SetValues", "Subtree", "Timeout",
 ]

@@ -10,16 +10,12 @@ A tripped guard holds the arm where it is and aborts the active motion with the 
 from __future__ import annotations
 
 import numpy as np
+import pinocchio as pin
 
 from .config import ArmConfig, GripperConfig
 from .kinematics import Kinematics, pose_error
-from .messages import (ImpedanceHold, JointMove, LinearMove, MotionStatus, Stop, StreamTarget)
+from .messages import ImpedanceHold, JointMove, LinearMove, MotionStatus, Stop, StreamTarget
 from .trajectory import JointTrajectory, Limits, PathTiming
-
-try:
-    import pinocchio as pin
-except ImportError:  # pragma: no cover
-    pin = None
 
 
 def _slerp_pose(X0: np.ndarray, X1: np.ndarray, s: float, dlog: np.ndarray) -> np.ndarray:
