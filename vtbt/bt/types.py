@@ -54,15 +54,23 @@ def _is_vec(n: int) -> Callable[[Any], bool]:
     def check(v: Any) -> bool:
         if isinstance(v, np.ndarray):
             return v.shape == (n,) and np.issubdtype(v.dtype, np.number)
-        return isinstance(v, (list, tuple)) and len(v) == n and all(
-            isinstance(x, Real) and not isinstance(x, bool) for x in v
-        )
+        return isinstance(v, (list, tuple)) and len(v) == n and all(_is_num(x) for x in v)
 
     return check
 
 
 def _is_num(v: Any) -> bool:
-    return isinstance(v, (Real, np.floating, np.integer)) and not isinstance(v, bool)
+    t = type(v)
+    if t is float or t is int:  # the common case, without the ABC machinery
+        return True
+    return isinstance(v, (Real, np.floating, np.integer)) and t is not bool
+
+
+def _is_int(v: Any) -> bool:
+    t = type(v)
+    if t is int:
+        return True
+    return isinstance(v, (Integral, np.integer)) and t is not bool
 
 
 def _is_pose(v: Any) -> bool:
@@ -73,7 +81,7 @@ def _is_pose(v: Any) -> bool:
 
 register_type("any", lambda v: True, "any value; never checked")
 register_type("bool", lambda v: isinstance(v, (bool, np.bool_)), "true/false")
-register_type("int", lambda v: isinstance(v, (Integral, np.integer)) and not isinstance(v, bool), "integer")
+register_type("int", _is_int, "integer")
 register_type("float", _is_num, "real number (an int is accepted)", accepts=("int",))
 register_type("str", lambda v: isinstance(v, str), "text")
 register_type("list", lambda v: isinstance(v, (list, tuple)), "list of values")
