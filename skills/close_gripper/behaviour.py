@@ -1,3 +1,5 @@
+from py_trees.common import Status
+
 from skills.common.motion import MotionSkill
 from vtbt.bt.ports import Param, Port
 from vtbt.bt.registry import register_skill
@@ -30,12 +32,10 @@ class CloseGripper(MotionSkill):
     def start(self):
         return self.part.grasp(self.p["force_n"], self.p["speed_m_s"])
 
-    def update(self):
+    def update(self) -> Status:
         st = self.motion
-        if not self.p["expect_object"] and st is not None and st.state == "aborted" and "without meeting" in st.reason:
+        if not self.p["expect_object"] and st is not None and st.info.get("closed_empty"):
             self.finished(st)  # closed fully: for thin cloth that is a grasp too
-            from py_trees.common import Status
-
             return Status.SUCCESS
         return super().update()
 

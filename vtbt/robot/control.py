@@ -268,9 +268,11 @@ class GripperController:
                 st.state, st.reason = "succeeded", f"holding an object {self.width * 1e3:.1f} mm wide at {self.applied:.1f} N"
             elif self.grasping and self.width <= cfg.min_object_m and stalled and self.stall_s > 0.05:
                 st.state, st.reason = "aborted", f"closed to {self.width * 1e3:.1f} mm without meeting an object"
+                st.info["closed_empty"] = True
             elif at_ref and abs(self.width - self.target) < 1.5e-3 and stalled:
                 if self.grasping:
                     st.state, st.reason = "aborted", f"closed to {self.width * 1e3:.1f} mm without meeting an object"
+                    st.info["closed_empty"] = True
                 else:
                     st.state, st.reason = "succeeded", f"at {self.width * 1e3:.1f} mm"
             elif at_ref and self.still_s > 0.3 and not self.grasping:
