@@ -109,14 +109,6 @@ def test_trajectories_respect_position_velocity_acceleration_and_jerk_limits(gen
         JointTrajectory(arm.home, np.where(np.isfinite(kin.upper), kin.upper + 0.1, 0), lim)
 
 
-def _run(b, status, steps):
-    for _ in range(steps):
-        b.step()
-        if status.done:
-            break
-    return status
-
-
 def test_executed_joint_motion_tracks_within_the_velocity_limits():
     b = MujocoBackend(robot="kinova_gen3_2f85")
     b.start(0)
@@ -156,7 +148,7 @@ def _near_wall(b, gap):
     X = arm.fk()
     for g, speed in ((0.02, 0.15), (gap, 0.01)):
         X[0, 3] = WALL_X - TIP - g  # the tool points along +x at home
-        st = _run(b, arm.move_linear(X, speed_m_s=speed), 6000)
+        st = b.run_until(arm.move_linear(X, speed_m_s=speed), 6000)
         assert st.state == "succeeded", st.reason
     return arm, X
 
@@ -269,8 +261,8 @@ def test_runs_are_deterministic_and_states_restore():
         b = MujocoBackend(robot="gen3_table")
         b.start(5)
         arm, grip = b.robot.parts["arm"], b.robot.parts["gripper"]
-        _run(b, arm.move_joints(arm.home + 0.3), 4000)
-        _run(b, grip.grasp(), 1000)
+        b.run_until(arm.move_joints(arm.home + 0.3), 4000)
+        b.run_until(grip.grasp(), 1000)
         return b, b.data.qpos.copy()
 
     b, qa = run_once()
@@ -278,7 +270,7 @@ def test_runs_are_deterministic_and_states_restore():
     assert np.array_equal(qa, qb)  # bit-identical under the same seed
     saved = b.get_state()
     arm = b.robot.parts["arm"]
-    _run(b, arm.move_joints(arm.home), 4000)
+    b.run_until(arm.move_joints(arm.home), 4000)
     b.set_state(saved)
     assert np.array_equal(b.data.qpos, qa)
     for _ in range(200):  # the controllers hold the restored posture, not the last goal

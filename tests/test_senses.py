@@ -16,14 +16,6 @@ HERE = Path(__file__).parent / "robots"
 R_TOOL_X = np.array([[0.0, 0, 1], [0, 1, 0], [-1, 0, 0]])  # tool along +x, fingers along world y
 
 
-def _run(b, st, n=6000):
-    for _ in range(n):
-        b.step()
-        if st.done:
-            break
-    return st
-
-
 def _rot_y(deg):
     c, s = np.cos(np.radians(deg)), np.sin(np.radians(deg))
     return np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]])
@@ -34,17 +26,17 @@ def pinch_cloth(tilt_deg=0.0, x_tcp=0.645, force_n=10.0):
     b = MujocoBackend(robot=str(HERE / "cloth_pinch"))
     b.start(0)
     arm, grip, pad = b.robot.parts["arm"], b.robot.parts["gripper"], b.robot.parts["left_pad"]
-    assert _run(b, grip.open()).state == "succeeded"
+    assert b.run_until(grip.open()).state == "succeeded"
     empty = pad.read()
     X = np.eye(4)
     X[:3, :3] = R_TOOL_X @ _rot_y(tilt_deg)  # tilting about the pad normal turns the edge in the pad
     X[:3, 3] = [x_tcp - 0.1, 0.0, 0.42]
     ik = arm.ik(X)
     assert ik.success
-    assert _run(b, arm.move_joints(ik.q)).state == "succeeded"
+    assert b.run_until(arm.move_joints(ik.q)).state == "succeeded"
     X[:3, 3] = [x_tcp, 0.0, 0.42]
-    assert _run(b, arm.move_linear(X, 0.05)).state == "succeeded"
-    _run(b, grip.grasp(force_n, 0.03), 2000)
+    assert b.run_until(arm.move_linear(X, 0.05)).state == "succeeded"
+    b.run_until(grip.grasp(force_n, 0.03), 2000)
     for _ in range(200):
         b.step()
     return b, empty
@@ -92,16 +84,16 @@ def test_marker_displacement_grows_with_shear():
     b = MujocoBackend(robot="gen3_table")
     b.start(0)
     arm, grip, pad = b.robot.parts["arm"], b.robot.parts["gripper"], b.robot.parts["left_pad"]
-    _run(b, grip.open())
+    b.run_until(grip.open())
     X = np.eye(4)
     X[:3, :3] = np.diag([1.0, -1, -1])
     X[:3, 3] = [0.5, -0.15, 0.14]
-    assert _run(b, arm.move_joints(arm.ik(X).q)).state == "succeeded"
+    assert b.run_until(arm.move_joints(arm.ik(X).q)).state == "succeeded"
     X[2, 3] = 0.02
-    assert _run(b, arm.move_linear(X, 0.05)).state == "succeeded"
-    assert _run(b, grip.grasp(30.0)).state == "succeeded"
+    assert b.run_until(arm.move_linear(X, 0.05)).state == "succeeded"
+    assert b.run_until(grip.grasp(30.0)).state == "succeeded"
     X[2, 3] = 0.10
-    assert _run(b, arm.move_linear(X, 0.05)).state == "succeeded"
+    assert b.run_until(arm.move_linear(X, 0.05)).state == "succeeded"
     block = mujoco.mj_name2id(b.model, mujoco.mjtObj.mjOBJ_BODY, "block")
     means, shears = [], []
     for f in (0.0, 1.0, 2.0, 3.0, 4.0):

@@ -29,21 +29,14 @@ def _median_ms(fn, n: int) -> float:
 def _hold_block(b: MujocoBackend) -> None:
     arm, grip = b.robot.parts["arm"], b.robot.parts["gripper"]
 
-    def run(st, n=6000):
-        for _ in range(n):
-            b.step()
-            if st.done:
-                return st
-        return st
-
-    run(grip.open())
+    b.run_until(grip.open())
     X = np.eye(4)
     X[:3, :3] = np.diag([1.0, -1, -1])
     X[:3, 3] = [0.5, -0.15, 0.14]
-    run(arm.move_joints(arm.ik(X).q))
+    b.run_until(arm.move_joints(arm.ik(X).q))
     X[2, 3] = 0.02
-    run(arm.move_linear(X, 0.05))
-    run(grip.grasp(20.0))
+    b.run_until(arm.move_linear(X, 0.05))
+    b.run_until(grip.grasp(20.0))
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -626,7 +626,7 @@ class Loader:
         if raw.expr is not None:
             for ref, off in raw.expr.keys:
                 full = scope.resolve(ref)
-                p.refs[ref] = full if isinstance(full, Literal) else full
+                p.refs[ref] = full
                 if not isinstance(full, Literal):
                     self._read(full, _Use("any", None, _offset(_res(raw.expr_mark), raw.expr.source, off), path,
                                           f"condition '{raw.expr.source}'"))

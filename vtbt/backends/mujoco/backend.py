@@ -134,6 +134,14 @@ class MujocoBackend(Backend):
         else:
             mujoco.mj_step(m, d)
 
+    def run_until(self, status: Any, max_steps: int = 6000) -> Any:
+        """Step until a MotionStatus is done (or ``max_steps``); for scripts, tests and benchmarks."""
+        for _ in range(max_steps):
+            self.step()
+            if status.done:
+                break
+        return status
+
     def advance(self, dt_s: float) -> None:
         for _ in range(max(1, round(dt_s / self.model.opt.timestep))):
             self.step()

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from typing import Any
 
+import cv2
 import mujoco
 import numpy as np
 
@@ -14,6 +15,7 @@ from ...robot.messages import (ArmState, CameraFrame, GripperState, ImpedanceHol
                                MotionStatus, Stop, StreamTarget)
 from ...errors import VtbtError
 from .gl import renderer
+from .sensors import frame_due
 
 
 def _ids(model: mujoco.MjModel, kind: mujoco.mjtObj, names: list[str], what: str) -> list[int]:
@@ -172,7 +174,7 @@ class MujocoCamera:
         its edges); each gets a mask of the pixels where that region is visible.
         """
         f = self._frame
-        if (f is not None and self.data.time - f.stamp_s < 1.0 / self.cfg.rate_hz - 1e-9 and not regions
+        if (not frame_due(f, self.data.time, self.cfg.rate_hz) and not regions
                 and (f.depth_m is not None or not depth) and (f.segmentation is not None or not segmentation)):
             return f
         if regions:
@@ -210,8 +212,6 @@ class MujocoCamera:
         Triangles are projected with the camera model and z-buffered at their mean depth; a pixel
         counts where the render shows that flex and its depth agrees with the region's.
         """
-        import cv2
-
         m, d = self.model, self.data
         fid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_FLEX, flex)
         if fid < 0:

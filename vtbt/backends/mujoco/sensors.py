@@ -19,6 +19,11 @@ from .gelsight import GelConfig, GelSightModel
 from .gl import renderer
 
 
+def frame_due(frame: Any, now_s: float, rate_hz: float) -> bool:
+    """Whether a sensor running at ``rate_hz`` has a new frame at ``now_s`` after ``frame``."""
+    return frame is None or now_s - frame.stamp_s >= 1.0 / rate_hz - 1e-9
+
+
 def _id(model: mujoco.MjModel, kind: mujoco.mjtObj, name: str, what: str) -> int:
     i = mujoco.mj_name2id(model, kind, name)
     if i < 0:
@@ -93,9 +98,8 @@ class MujocoTactile:
 
     def read(self) -> TactileFrame:
         now = self.data.time
-        f = self._frame
-        if f is not None and now - f.stamp_s < 1.0 / self.rate_hz - 1e-9:
-            return f
+        if not frame_due(self._frame, now, self.rate_hz):
+            return self._frame
         normal, shear, cloth = self.forces()
         ind = self.gel.indentation(self.surface(), normal, cloth)
         img, markers, disp = self.gel.render(ind, shear)
@@ -132,9 +136,8 @@ class MujocoTouch:
 
     def read(self) -> TouchArray:
         now = self.data.time
-        f = self._frame
-        if f is not None and now - f.stamp_s < 1.0 / self.rate_hz - 1e-9:
-            return f
+        if not frame_due(self._frame, now, self.rate_hz):
+            return self._frame
         force = self.data.sensordata[self.adr].copy()
         self._frame = TouchArray(now, force > self.threshold, force, self.names)
         return self._frame
