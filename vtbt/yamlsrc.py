@@ -29,6 +29,9 @@ class Mark(NamedTuple):
     column: int
 
 
+_QUOTED = ("'", '"')
+
+
 class LMap(dict):
     """A mapping that knows where it, each key and each value stand in the file."""
 
@@ -63,7 +66,7 @@ class LList(list):
 def _event_mark(file: str, ev: Any) -> Mark:
     """Where an event's content starts (after the opening quote of a quoted scalar)."""
     m = ev.start_mark
-    return Mark(file, m.line + 1, m.column + 1 + (getattr(ev, "style", None) in ("'", '"')))
+    return Mark(file, m.line + 1, m.column + 1 + (getattr(ev, "style", None) in _QUOTED))
 
 
 def new_map(file: str, pos: tuple[int, int] = (0, 0)) -> LMap:
@@ -83,7 +86,6 @@ _RESOLVER = Resolver()
 _IMPLICIT_FIRST = set(Resolver.yaml_implicit_resolvers)
 _CONSTRUCT = SafeConstructor()
 _SAFE_TAGS = {_P + t for t in ("str", "int", "float", "bool", "null")}
-_QUOTED = ("'", '"')
 _E = yaml.events
 _SCALAR = _E.ScalarEvent
 

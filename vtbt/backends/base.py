@@ -83,11 +83,6 @@ def make_backend(name: str, **options: Any) -> Backend:
     return factory(**options)
 
 
-def backend_names() -> list[str]:
-    _load_builtin()
-    return sorted(_BACKENDS)
-
-
 def _load_builtin() -> None:
     from . import mock, replay, wall  # noqa: F401
     from .mujoco import backend  # noqa: F401

@@ -7,7 +7,7 @@ BehaviorTree.CPP meaning). Params configure a node and are fixed when the tree l
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
 from .types import get_type
@@ -101,12 +101,3 @@ class Literal:
     """An input bound to a constant instead of a blackboard key."""
 
     value: Any
-
-
-@dataclass
-class Signature:
-    """Params and ports of a skill or of a tree used as a skill."""
-
-    params: dict[str, Param] = field(default_factory=dict)
-    inputs: dict[str, Port] = field(default_factory=dict)
-    outputs: dict[str, Port] = field(default_factory=dict)

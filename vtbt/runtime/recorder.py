@@ -28,7 +28,7 @@ from typing import IO, Any
 import cv2
 import numpy as np
 
-from ..robot.messages import ArmState, CameraFrame, GripperState, TactileFrame, TouchArray
+from ..robot.messages import CameraFrame, TactileFrame, TouchArray
 
 FORMAT = "vtbt-recording/1"
 
@@ -149,4 +149,4 @@ class Recorder:
             f.close()
 
 
-__all__ = ["Recorder", "ArmState", "GripperState", "FORMAT"]
+__all__ = ["FORMAT", "Recorder"]
