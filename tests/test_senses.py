@@ -195,7 +195,11 @@ def test_labelled_cloth_regions_get_their_own_masks():
         u = (pc @ f.K.T)[:, 0] / pc[:, 2]
         us = np.nonzero(mask)[1]
         assert u.min() - 3 <= us.min() and us.max() <= u.max() + 3
-    # the occluder (in front of the right strip) removes pixels from it
+    # the occluder in front of the right strip hides part of it: moved away, exactly those pixels come back
     occ = f.segmentation == [k for k, n in f.objects.items() if n == "world"][0]
-    assert (occ & cloth).sum() == 0
-    assert np.count_nonzero(occ[:, np.nonzero(R)[1].min():]) > 0  # the occluder does cover part of the strip
+    box = mujoco.mj_name2id(b.model, mujoco.mjtObj.mjOBJ_GEOM, "occluder")
+    b.model.geom_pos[box] = [5.0, -0.2, 0.40]
+    b.step()
+    g = cam.capture(regions={"right": ("cloth", right)})
+    hidden = g.regions["right"] & ~R
+    assert hidden.sum() > 50 and occ[hidden].mean() > 0.95
