@@ -197,30 +197,41 @@ def _describe(cls: Any) -> str:
     return "\n".join(lines)
 
 
-def cmd_train(ns: argparse.Namespace) -> int:
-    from .training import run_trainer, trainers
+def cmd_group(ns: argparse.Namespace) -> int:
+    from .commands import commands, run_command
 
     if ns.name is None:
-        for name, doc in trainers().items():
+        for name, doc in commands(ns.cmd).items():
             print(f"{name:<16} {doc}")
         return 0
-    return run_trainer(ns.name, ns.args)
+    return run_command(ns.cmd, ns.name, ns.args)
+
+
+_BUILTIN_BENCH = {"tree": "behaviour-tree tick, load and monitoring costs",
+                  "robot": "kinematics, control loop and real-time factor",
+                  "senses": "tactile, camera and recording costs"}
 
 
 def cmd_bench(ns: argparse.Namespace) -> int:
-    from .bench import tree as bench_tree
+    from .commands import commands, run_command
 
-    if ns.what == "tree":
-        return bench_tree.main(["--nodes", str(ns.nodes), "--ticks", str(ns.ticks), "--repeats", str(ns.repeats)])
-    if ns.what == "robot":
+    if ns.name is None:
+        for name, doc in {**_BUILTIN_BENCH, **commands("bench")}.items():
+            print(f"{name:<16} {doc}")
+        return 0
+    if ns.name == "tree":
+        from .bench import tree as bench_tree
+
+        return bench_tree.main(ns.args)
+    if ns.name == "robot":
         from .bench import robot as bench_robot
 
-        return bench_robot.main([])
-    if ns.what == "senses":
+        return bench_robot.main(ns.args)
+    if ns.name == "senses":
         from .bench import senses as bench_senses
 
-        return bench_senses.main([])
-    raise VtbtError(f"unknown benchmark {ns.what!r}")
+        return bench_senses.main(ns.args)
+    return run_command("bench", ns.name, ns.args)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -265,16 +276,17 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("name", nargs="?")
     p.set_defaults(fn=cmd_skills)
 
-    p = sub.add_parser("train", help="training commands (no NAME: list them)")
-    p.add_argument("name", nargs="?")
-    p.add_argument("args", nargs=argparse.REMAINDER, help="the trainer's own options (vtbt train NAME --help)")
-    p.set_defaults(fn=cmd_train)
+    for group, help_ in (("train", "training commands (no NAME: list them)"),
+                         ("collect", "data-collection commands: demonstrations, datasets (no NAME: list them)"),
+                         ("eval", "evaluation commands for trained models (no NAME: list them)")):
+        p = sub.add_parser(group, help=help_)
+        p.add_argument("name", nargs="?")
+        p.add_argument("args", nargs=argparse.REMAINDER, help=f"the command's own options (vtbt {group} NAME --help)")
+        p.set_defaults(fn=cmd_group)
 
-    p = sub.add_parser("bench", help="benchmarks that print figures")
-    p.add_argument("what", choices=["tree", "robot", "senses"])
-    p.add_argument("--nodes", type=int, default=1000)
-    p.add_argument("--ticks", type=int, default=200)
-    p.add_argument("--repeats", type=int, default=7)
+    p = sub.add_parser("bench", help="benchmarks that print figures (no NAME: list them)")
+    p.add_argument("name", nargs="?")
+    p.add_argument("args", nargs=argparse.REMAINDER, help="the benchmark's own options (vtbt bench NAME --help)")
     p.set_defaults(fn=cmd_bench)
     return ap
 
