@@ -42,7 +42,7 @@ def test_bad_datasets_are_named(tmp_path):
     p = _vtbt("train", "tactile-field", "--data", str(tmp_path / "nof.npz"), "--out", str(tmp_path / "x.pt"))
     assert p.returncode == 2 and "Traceback" not in p.stderr and not (tmp_path / "x.pt").exists()
     p = _vtbt("train", "nope")
-    assert p.returncode == 2 and "no trainer 'nope'" in p.stderr
+    assert p.returncode == 2 and "no 'train' command 'nope'" in p.stderr
     (tmp_path / "junk.pt").write_text("not a checkpoint")
     with pytest.raises(VtbtError, match="not a tactile field checkpoint"):
         load_field(str(tmp_path / "junk.pt"))
