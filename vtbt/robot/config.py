@@ -86,6 +86,7 @@ class RobotConfig:
     mjcf: str  # the robot model file: MJCF, or a URDF (``format`` says which)
     parts: dict[str, Any]  # part name -> ArmConfig | GripperConfig | CameraConfig | SensorConfig
     format: str = "mjcf"
+    keep_visual: bool = False  # URDF only: keep visual geoms (a model with no collision geoms, e.g. a mannequin)
 
 
 @dataclass
@@ -103,6 +104,7 @@ class SetupConfig:
     mounts: list[Mount]
     parts: dict[str, Any] = field(default_factory=dict)  # parts of the scene itself (cameras)
     control_hz: float = 500.0
+    episode: str | None = None  # a Python file whose randomize(model, data, rng) sets up each seeded episode
 
 
 class _Reader:
@@ -237,10 +239,11 @@ def _parse_part(r: _Reader, name: str, p: Any, mark: Mark) -> Any:
         r.known(p, _CAMERA, f"camera part '{name}'")
         return CameraConfig(camera=r.get(p, "camera", str, name), width=int(r.get(p, "width", int, 640)),
                             height=int(r.get(p, "height", int, 480)), rate_hz=float(r.get(p, "rate_hz", (int, float), 30.0)))
-    if kind in ("tactile", "touch", "wrench"):
+    if kind in ("tactile", "touch", "wrench", "latch", "cloth_lock", "episode", "truth"):
         return SensorConfig(kind, {k: v for k, v in p.items() if k != "type"})
     if kind is not None:
-        r.err(p.vmark("type"), f"part type '{kind}' unknown (arm, gripper, camera, tactile, touch, wrench)")
+        r.err(p.vmark("type"), f"part type '{kind}' unknown (arm, gripper, camera, tactile, touch, wrench, latch, "
+              "cloth_lock, episode, truth)")
     return None
 
 
@@ -282,7 +285,7 @@ def load_robot(name_or_path: str) -> RobotConfig:
     doc = r.load()
     cfg = None
     if doc is not None:
-        r.known(doc, {"name", "mjcf", "urdf", "parts", "description"}, "robot.yaml")
+        r.known(doc, {"name", "mjcf", "urdf", "parts", "description", "keep_visual"}, "robot.yaml")
         name = r.get(doc, "name", str, what="robot.yaml")
         fmt = "urdf" if "urdf" in doc else "mjcf"
         if "urdf" in doc and "mjcf" in doc:
@@ -304,7 +307,8 @@ def load_robot(name_or_path: str) -> RobotConfig:
                 if part is not None:
                     parts[pname] = part
         if name and mjcf:
-            cfg = RobotConfig(name=name, path=path, mjcf=mjcf_path, parts=parts, format=fmt)
+            cfg = RobotConfig(name=name, path=path, mjcf=mjcf_path, parts=parts, format=fmt,
+                              keep_visual=bool(r.get(doc, "keep_visual", bool, False)))
     if r.diags or cfg is None:
         raise ConfigError(r.diags or [Diagnostic(path, 1, 1, "invalid robot config")])
     return cfg
@@ -321,7 +325,7 @@ def load_setup(name_or_path: str) -> SetupConfig:
     doc = r.load()
     out = None
     if doc is not None:
-        r.known(doc, {"name", "scene", "robots", "parts", "control_hz", "description"}, "setup.yaml")
+        r.known(doc, {"name", "scene", "robots", "parts", "control_hz", "description", "episode"}, "setup.yaml")
         name = r.get(doc, "name", str, what="setup.yaml")
         scene = r.get(doc, "scene", str, None)
         scene_path = None
@@ -329,6 +333,12 @@ def load_setup(name_or_path: str) -> SetupConfig:
             scene_path = os.path.normpath(os.path.join(os.path.dirname(path), scene))
             if not os.path.isfile(scene_path):
                 r.err(doc.vmark("scene"), f"scene file not found: {scene_path}")
+        episode = r.get(doc, "episode", str, None)
+        episode_path = None
+        if episode is not None:
+            episode_path = os.path.normpath(os.path.join(os.path.dirname(path), episode))
+            if not os.path.isfile(episode_path):
+                r.err(doc.vmark("episode"), f"episode file not found: {episode_path}")
         mounts = []
         robots = r.get(doc, "robots", LList, what="setup.yaml") or []
         for i, item in enumerate(robots):
@@ -357,7 +367,8 @@ def load_setup(name_or_path: str) -> SetupConfig:
                 parts[pname] = part
         hz = float(r.get(doc, "control_hz", (int, float), 500.0))
         if name:
-            out = SetupConfig(name=name, path=path, scene=scene_path, mounts=mounts, parts=parts, control_hz=hz)
+            out = SetupConfig(name=name, path=path, scene=scene_path, mounts=mounts, parts=parts, control_hz=hz,
+                              episode=episode_path)
     if r.diags or out is None:
         raise ConfigError(r.diags or [Diagnostic(path, 1, 1, "invalid setup config")])
     return out

@@ -11,7 +11,8 @@ from typing import Protocol, runtime_checkable
 import numpy as np
 
 from .kinematics import IKResult, Kinematics
-from .messages import ArmState, CameraFrame, GripperState, MotionStatus, TactileFrame, TouchArray
+from .messages import (ArmState, CameraFrame, ClothLockState, GripperState, LatchState, MotionStatus, TactileFrame,
+                       TouchArray, TruthFrame)
 
 
 @runtime_checkable
@@ -65,3 +66,41 @@ class TouchSensor(Protocol):
     name: str
 
     def read(self) -> TouchArray: ...
+
+
+@runtime_checkable
+class Latch(Protocol):
+    """Attachments that can be released and engaged (rail hooks holding a gown)."""
+
+    name: str
+
+    def state(self) -> LatchState: ...
+    def release(self) -> None: ...
+    def engage(self) -> None: ...
+
+
+@runtime_checkable
+class ClothLock(Protocol):
+    """Read-only: whether a gripper's pads hold cloth (in MuJoCo a pinch-activated lock)."""
+
+    name: str
+
+    def state(self) -> ClothLockState: ...
+
+
+@runtime_checkable
+class Episode(Protocol):
+    """A simulated scene's episode randomiser: a new seeded episode in place (sim only)."""
+
+    name: str
+
+    def reset(self, seed: int) -> dict: ...
+
+
+@runtime_checkable
+class SceneTruth(Protocol):
+    """Ground-truth positions of a simulated scene (sim only; a motion-capture stand-in)."""
+
+    name: str
+
+    def read(self) -> TruthFrame: ...

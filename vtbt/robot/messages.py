@@ -120,3 +120,33 @@ class MotionStatus:
     @property
     def done(self) -> bool:
         return self.state != "running"
+
+
+@dataclass(frozen=True)
+class LatchState:
+    """Switchable attachments of a scene (rail hooks holding a garment)."""
+
+    stamp_s: float
+    names: tuple[str, ...]
+    engaged: tuple[bool, ...]
+
+
+@dataclass(frozen=True)
+class ClothLockState:
+    """Whether a gripper holds cloth by a pinch lock, and where (simulated cloth grasp)."""
+
+    stamp_s: float
+    locked: bool
+    vertex: int = -1  # cloth vertex held, -1 when none
+    pinch_force_n: float = 0.0  # smaller of the two pads' normal forces on the cloth at the last check
+
+
+@dataclass(frozen=True)
+class TruthFrame:
+    """Ground truth of a simulated scene (a motion-capture stand-in): world positions, metres."""
+
+    stamp_s: float
+    points: dict[str, np.ndarray]  # named body -> (3,)
+    vertices: dict[str, np.ndarray]  # flex name -> (N, 3)
+    labels: dict[str, np.ndarray]  # labelled region -> vertex ids (of the scene's cloth)
+    episode: dict[str, Any] = field(default_factory=dict)  # what the episode randomiser chose

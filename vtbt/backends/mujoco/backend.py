@@ -20,6 +20,7 @@ from ...robot.robot import Robot
 from ..base import Backend, register_backend
 from .parts import MujocoArm, MujocoCamera, MujocoGripper
 from .sensors import MujocoTactile, MujocoTouch
+from .scene_parts import MujocoClothLock, MujocoEpisode, MujocoLatch, MujocoTruth, load_episode_module
 from .scene import compose, mjcf_prefix
 
 # Used when no robot and no scene is given: a floor and a block, so a run exercises real stepping.
@@ -72,6 +73,10 @@ class MujocoBackend(Backend):
         self.clock = _DataClock(self.data)
         self.scene = scene
         self.controllers: list[Any] = []
+        self.episode_module = None
+        self.episode_info: dict[str, Any] = {}
+        if self.setup is not None and self.setup.episode:
+            self.episode_module = load_episode_module(self.setup.episode)
         self._build_parts()
 
     def _build_parts(self) -> None:
@@ -102,6 +107,16 @@ class MujocoBackend(Backend):
                 parts[pname] = MujocoCamera(pname, cfg, self.model, self.data)
             elif isinstance(cfg, SensorConfig) and cfg.type == "touch":
                 parts[pname] = MujocoTouch(pname, cfg.settings, self.model, self.data, "")
+            elif isinstance(cfg, SensorConfig) and cfg.type == "latch":
+                parts[pname] = MujocoLatch(pname, cfg.settings, self.model, self.data)
+            elif isinstance(cfg, SensorConfig) and cfg.type == "cloth_lock":
+                parts[pname] = MujocoClothLock(pname, cfg.settings, self.model, self.data)
+            elif isinstance(cfg, SensorConfig) and cfg.type == "episode":
+                parts[pname] = MujocoEpisode(pname, self._new_episode)
+            elif isinstance(cfg, SensorConfig) and cfg.type == "truth":
+                labels_fn = getattr(self.episode_module, "labels", None)
+                labels = labels_fn(self.model) if callable(labels_fn) else {}
+                parts[pname] = MujocoTruth(pname, cfg.settings, self.model, self.data, labels, lambda: self.episode_info)
         self.controllers = [p for p in parts.values() if hasattr(p, "control")]
         self.robot = Robot(self.setup.name, parts)
 
@@ -114,10 +129,40 @@ class MujocoBackend(Backend):
                         jid = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_JOINT, mjcf_prefix(m) + j)
                         self.data.qpos[self.model.jnt_qposadr[jid]] = q
 
+    def _randomize(self, seed: int | None) -> None:
+        """The setup's episode randomiser (``episode:`` in setup.yaml), then latches re-armed."""
+        if self.episode_module is None:
+            return
+        info = self.episode_module.randomize(self.model, self.data, np.random.default_rng(seed))
+        self.episode_info = dict(info or {}, seed=seed)
+        mujoco.mj_forward(self.model, self.data)
+        for p in self.robot.parts.values():
+            if isinstance(p, MujocoLatch):
+                p.arm()
+
+    def _new_episode(self, seed: int) -> dict[str, Any]:
+        """A new seeded episode in place (the ``episode`` part): arms home, scene re-randomised.
+
+        The parts stay the same objects (skills hold them) and the clock keeps running, so sensor
+        rates still hold; every controller forgets its motion."""
+        t = self.data.time
+        mujoco.mj_resetData(self.model, self.data)
+        self.data.time = t
+        self._apply_home()
+        mujoco.mj_forward(self.model, self.data)
+        for c in self.controllers:
+            if hasattr(c, "ctrl"):
+                c.ctrl.reset()
+            elif hasattr(c, "reset"):
+                c.reset()
+        self._randomize(seed)
+        return self.episode_info
+
     def start(self, seed: int | None) -> None:
         self.rng = np.random.default_rng(seed)
         if self.setup is not None:
             self._build_parts()  # fresh controllers, arms at home
+            self._randomize(seed)
         else:
             mujoco.mj_resetData(self.model, self.data)
             mujoco.mj_forward(self.model, self.data)

@@ -39,7 +39,8 @@ def _urdf_spec(robot: RobotConfig) -> mujoco.MjSpec:
         return found
 
     text = re.sub(r"package://[^\"'\s<>]+", sub, text)
-    text = re.sub(r"(<robot\b[^>]*>)", r'\1<mujoco><compiler discardvisual="true" fusestatic="false" '
+    discard = "false" if robot.keep_visual else "true"
+    text = re.sub(r"(<robot\b[^>]*>)", r'\1<mujoco><compiler discardvisual="' + discard + r'" fusestatic="false" '
                   r'strippath="false" boundmass="1e-6" boundinertia="1e-9"/></mujoco>', text, count=1)
     spec = mujoco.MjSpec.from_string(text)
     for part in robot.parts.values():
@@ -67,7 +68,8 @@ def compose(setup: SetupConfig) -> mujoco.MjModel:
     spec.option.timestep = 1.0 / setup.control_hz
     # tactile cameras sit millimetres behind their gel: the near clip plane must be closer still
     spec.visual.map.znear = min(spec.visual.map.znear, 1e-4)
-    spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+    if spec.option.integrator != mujoco.mjtIntegrator.mjINT_DISCRETE:  # elastic cloth needs the discrete one
+        spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
     for m in setup.mounts:
         try:
             rspec = _urdf_spec(m.robot) if m.robot.format == "urdf" else mujoco.MjSpec.from_file(m.robot.mjcf)

@@ -1,0 +1,69 @@
+"""Pixels <-> world points with a pinhole camera, and the grasp points the skill and the evaluation
+choose from segmentation masks (numpy only).
+
+Grasp rule (Sec. IV-D, Fig. 5a-b of the dressing paper): the first hand grasps the collar *near the
+hanging point*; the second hand grasps the segmented edge *next to the first hand*.
+
+- ``collar_grasp_point``: back-project the collar mask with depth; the hanging stretch of the collar
+  is the part at clip height - points within ``band_m`` of the highest collar point (the free rest
+  of the collar droops below it). The grasp point is the median of that stretch (robust to a few
+  stray mask pixels), nudged to the middle of the collar band's height.
+- ``edge_grasp_point``: back-project each edge mask; keep the edge instance whose points come
+  closest to the first grasp point; on it, the points between ``drop_m`` and ``drop_m + 5 cm``
+  below the first grasp point; their median.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def backproject(mask: np.ndarray, depth_m: np.ndarray, K: np.ndarray, X_WC: np.ndarray,
+                max_depth_m: float = 5.0) -> np.ndarray:
+    """World points (N x 3) of a mask's pixels with valid depth."""
+    v, u = np.nonzero(mask)
+    z = depth_m[v, u].astype(float)
+    ok = (z > 0.05) & (z < max_depth_m)
+    u, v, z = u[ok], v[ok], z[ok]
+    x = (u - K[0, 2]) / K[0, 0] * z
+    y = (v - K[1, 2]) / K[1, 1] * z
+    pc = np.stack([x, y, z], axis=1)
+    return pc @ X_WC[:3, :3].T + X_WC[:3, 3]
+
+
+def project(P_W: np.ndarray, K: np.ndarray, X_WC: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Pixels (N x 2, u v) and optical depths (N) of world points."""
+    P = np.atleast_2d(P_W)
+    pc = (P - X_WC[:3, 3]) @ X_WC[:3, :3]
+    z = pc[:, 2]
+    uv = (pc @ K.T)[:, :2] / np.maximum(z[:, None], 1e-9)
+    return uv, z
+
+
+def collar_grasp_point(points_W: np.ndarray, band_m: float = 0.02) -> np.ndarray | None:
+    if len(points_W) < 10:
+        return None
+    z = points_W[:, 2]
+    top = np.percentile(z, 99)  # the highest collar points, ignoring a few outliers
+    stretch = points_W[z >= top - band_m]
+    if len(stretch) < 5:
+        return None
+    return np.median(stretch, axis=0)
+
+
+def edge_grasp_point(edges_W: list[np.ndarray], first_W: np.ndarray, drop_m: float = 0.06,
+                     span_m: float = 0.05) -> np.ndarray | None:
+    best, best_d = None, np.inf
+    for P in edges_W:
+        if len(P) < 10:
+            continue
+        d = np.min(np.linalg.norm(P - first_W, axis=1))
+        if d < best_d:
+            best, best_d = P, d
+    if best is None or best_d > 0.15:
+        return None
+    dz = first_W[2] - best[:, 2]
+    sel = best[(dz >= drop_m) & (dz <= drop_m + span_m)]
+    if len(sel) < 5:
+        return None
+    return np.median(sel, axis=0)

@@ -1,0 +1,180 @@
+"""Scene parts of a simulated station: rail hooks (latch), the cloth grasp lock, the seeded episode
+randomiser and a ground-truth reader.
+
+**Cloth grasp lock.** Pads pinching a 0.5 mm flex by friction alone drop a hanging gown once it is
+lifted off its rail (the elastic cloth creeps out of the pinch), so the simulated grasp is a
+``connect`` equality between the gripper's finger and the cloth vertex in the pinch. It is switched
+on only while *both* pads of that gripper touch the cloth with at least ``min_force_n`` each
+(contact forces from ``d.contact``), and off as soon as either pad loses the cloth (the gripper
+opened). The lock is physics, not a skill's decision: skills close the gripper and read the pads.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+from pathlib import Path
+from typing import Any, Callable
+
+import mujoco
+import numpy as np
+
+from ...errors import VtbtError
+from ...robot.messages import ClothLockState, LatchState, TruthFrame
+
+
+def _id(model: mujoco.MjModel, kind: mujoco.mjtObj, name: str, what: str, part: str) -> int:
+    i = mujoco.mj_name2id(model, kind, name)
+    if i < 0:
+        raise VtbtError(f"part '{part}': the MuJoCo model has no {what} '{name}'")
+    return i
+
+
+def load_episode_module(path: str) -> Any:
+    """The setup's episode file (``randomize(model, data, rng) -> dict``, optional ``labels(model)``)."""
+    spec = importlib.util.spec_from_file_location(f"vtbt_episode_{Path(path).parent.name}", path)
+    if spec is None or spec.loader is None:
+        raise VtbtError(f"cannot load episode file {path}")
+    mod = importlib.util.module_from_spec(spec)
+    try:
+        spec.loader.exec_module(mod)
+    except Exception as e:  # noqa: BLE001 - a broken user file, reported with its name
+        raise VtbtError(f"episode file {path}: {type(e).__name__}: {e}") from None
+    if not callable(getattr(mod, "randomize", None)):
+        raise VtbtError(f"episode file {path} has no randomize(model, data, rng) function")
+    return mod
+
+
+class MujocoLatch:
+    """Settings: ``equalities`` (names). ``release()`` switches them all off, ``engage()`` back on
+    (only those that were on when the episode started)."""
+
+    def __init__(self, name: str, settings: dict[str, Any], model: mujoco.MjModel, data: mujoco.MjData):
+        self.name, self.model, self.data = name, model, data
+        names = list(settings.get("equalities", []))
+        if not names:
+            raise VtbtError(f"latch part '{name}' lists no equalities")
+        self.names = tuple(names)
+        self.ids = np.array([_id(model, mujoco.mjtObj.mjOBJ_EQUALITY, n, "equality", name) for n in names])
+        self.armed = data.eq_active[self.ids].copy()
+
+    def arm(self) -> None:
+        """Remember which equalities the episode engaged (called after the randomiser)."""
+        self.armed = self.data.eq_active[self.ids].copy()
+
+    def state(self) -> LatchState:
+        return LatchState(self.data.time, self.names, tuple(bool(v) for v in self.data.eq_active[self.ids]))
+
+    def release(self) -> None:
+        self.data.eq_active[self.ids] = 0
+
+    def engage(self) -> None:
+        self.data.eq_active[self.ids] = self.armed
+
+
+class MujocoClothLock:
+    """Settings: ``flex``, ``pads`` (two geom names), ``body`` (the finger body that holds),
+    ``equality`` (a connect equality with that body as body1), ``min_force_n`` (1.0),
+    ``check_hz`` (100): how often the pads' contacts are examined."""
+
+    def __init__(self, name: str, settings: dict[str, Any], model: mujoco.MjModel, data: mujoco.MjData):
+        self.name, self.model, self.data = name, model, data
+        m = model
+        try:
+            flex = settings["flex"]
+            pads = list(settings["pads"])
+            body = settings["body"]
+            eq = settings["equality"]
+        except KeyError as e:
+            raise VtbtError(f"cloth_lock part '{name}' needs '{e.args[0]}:'") from None
+        if len(pads) != 2:
+            raise VtbtError(f"cloth_lock part '{name}': 'pads' must name two geoms")
+        self.flex = _id(m, mujoco.mjtObj.mjOBJ_FLEX, flex, "flex", name)
+        self.pads = [_id(m, mujoco.mjtObj.mjOBJ_GEOM, p, "geom", name) for p in pads]
+        self.body = _id(m, mujoco.mjtObj.mjOBJ_BODY, body, "body", name)
+        self.eq = _id(m, mujoco.mjtObj.mjOBJ_EQUALITY, eq, "equality", name)
+        if m.eq_type[self.eq] != mujoco.mjtEq.mjEQ_CONNECT or m.eq_obj1id[self.eq] != self.body:
+            raise VtbtError(f"cloth_lock part '{name}': equality '{eq}' must be a connect with body1 '{body}'")
+        self.min_force_n = float(settings.get("min_force_n", 1.0))
+        self.every = max(1, round(1.0 / (float(settings.get("check_hz", 100.0)) * m.opt.timestep)))
+        self.v0 = m.flex_vertadr[self.flex]
+        self.vert_body = m.flex_vertbodyid[self.v0: self.v0 + m.flex_vertnum[self.flex]]
+        self.reset()
+
+    def reset(self) -> None:
+        self.data.eq_active[self.eq] = 0
+        self.vertex, self.force, self.n = -1, 0.0, 0
+
+    def _pinch(self) -> tuple[float, np.ndarray | None]:
+        """(smaller pad normal force on this flex, mean contact point) over the current contacts."""
+        m, d = self.model, self.data
+        force = [0.0, 0.0]
+        pts: list[np.ndarray] = []
+        f6 = np.zeros(6)
+        for i in range(d.ncon):
+            c = d.contact[i]
+            if c.flex[0] != self.flex and c.flex[1] != self.flex:
+                continue
+            for k, pad in enumerate(self.pads):
+                if c.geom[0] == pad or c.geom[1] == pad:
+                    mujoco.mj_contactForce(m, d, i, f6)
+                    force[k] += abs(f6[0])
+                    pts.append(c.pos.copy())
+        return min(force), (np.mean(pts, axis=0) if pts else None)
+
+    def control(self, t: float) -> None:
+        self.n += 1
+        if self.n % self.every:
+            return
+        d = self.data
+        self.force, p = self._pinch()
+        if self.vertex >= 0:
+            if self.force <= 0.0:  # a pad left the cloth: the gripper opened
+                d.eq_active[self.eq] = 0
+                self.vertex = -1
+            return
+        if self.force < self.min_force_n or p is None:
+            return
+        P = d.flexvert_xpos[self.v0: self.v0 + len(self.vert_body)]
+        v = int(np.argmin(np.linalg.norm(P - p, axis=1)))
+        m = self.model
+        R, x = d.xmat[self.body].reshape(3, 3), d.xpos[self.body]
+        m.eq_obj2id[self.eq] = self.vert_body[v]
+        m.eq_data[self.eq, 0:3] = R.T @ (P[v] - x)  # anchor in the finger frame, where the vertex is now
+        m.eq_data[self.eq, 3:6] = 0.0  # the vertex body's origin
+        d.eq_active[self.eq] = 1
+        self.vertex = v
+
+    def state(self) -> ClothLockState:
+        return ClothLockState(self.data.time, self.vertex >= 0, self.vertex, self.force)
+
+
+class MujocoEpisode:
+    """``reset(seed)``: a new seeded episode in place (the backend's randomiser hook)."""
+
+    def __init__(self, name: str, reset: Callable[[int], dict]):
+        self.name = name
+        self._reset = reset
+
+    def reset(self, seed: int) -> dict:
+        return self._reset(int(seed))
+
+
+class MujocoTruth:
+    """Settings: ``bodies`` (label -> body name), ``flexes`` (names). Labels of cloth vertices
+    come from the episode file's ``labels(model)``; ``episode`` is what the randomiser returned."""
+
+    def __init__(self, name: str, settings: dict[str, Any], model: mujoco.MjModel, data: mujoco.MjData,
+                 labels: dict[str, np.ndarray], episode: Callable[[], dict]):
+        self.name, self.model, self.data = name, model, data
+        self.bodies = {k: _id(model, mujoco.mjtObj.mjOBJ_BODY, b, "body", name)
+                       for k, b in dict(settings.get("bodies", {})).items()}
+        self.flexes = {f: _id(model, mujoco.mjtObj.mjOBJ_FLEX, f, "flex", name) for f in settings.get("flexes", [])}
+        self.labels = labels
+        self._episode = episode
+
+    def read(self) -> TruthFrame:
+        m, d = self.model, self.data
+        verts = {f: d.flexvert_xpos[m.flex_vertadr[i]: m.flex_vertadr[i] + m.flex_vertnum[i]].copy()
+                 for f, i in self.flexes.items()}
+        return TruthFrame(d.time, {k: d.xpos[i].copy() for k, i in self.bodies.items()}, verts,
+                          {k: np.asarray(v).copy() for k, v in self.labels.items()}, dict(self._episode()))
