@@ -1,0 +1,83 @@
+"""The T-shirt hanging station (issue 5): the shirts' meshes, the shipped scenes and start states."""
+
+from __future__ import annotations
+
+from collections import Counter
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from vtbt.backends.mujoco.garments import SHIRTS, Hanger, clamped_vertices, scene_xml, setup_yaml, shirt_mesh
+from vtbt.perception.enclosure import arm_enclosure, safety_margin
+
+STATION = Path(__file__).resolve().parents[1] / "robots" / "tshirt_hanging"
+
+
+@pytest.mark.parametrize("name", list(SHIRTS))
+def test_shipped_scene_is_what_the_generator_writes(name):
+    shirt = SHIRTS[name]
+    assert (STATION / f"scene_{name}.xml").read_text() == scene_xml(shirt)
+    setup = STATION / ("setup.yaml" if name == "medium" else f"{name}.yaml")
+    assert setup.read_text() == setup_yaml(shirt, f"scene_{name}.xml")
+    assert (STATION / f"start_{name}.npz").is_file()
+
+
+def boundary_edges(tris: np.ndarray) -> set[tuple[int, int]]:
+    count = Counter(tuple(sorted(e)) for t in tris for e in ((t[0], t[1]), (t[1], t[2]), (t[2], t[0])))
+    return {e for e, n in count.items() if n == 1}
+
+
+def test_the_neckline_is_a_closed_boundary_loop_and_the_seams_are_closed():
+    shirt = SHIRTS["medium"]
+    mesh = shirt_mesh(shirt, Hanger())
+    loop = mesh.neckline(shirt)
+    edges = {tuple(sorted((loop[i], loop[(i + 1) % len(loop)]))) for i in range(len(loop))}
+    boundary = boundary_edges(mesh.triangles)
+    assert edges <= boundary  # the collar is an edge of the cloth all the way round
+    # every other boundary edge is the hem (bottom row): sides and shoulders are sewn
+    bottom = {mesh.vertex(c, shirt.rows - 1, layer) for c in range(shirt.columns) for layer in "fb"}
+    assert all(a in bottom and b in bottom for a, b in boundary - edges)
+    assert len(loop) == 2 * (shirt.neck[1] - shirt.neck[0])
+
+
+def test_enclosure_check_tells_inside_from_outside():
+    h, shirt = Hanger(), SHIRTS["medium"]
+    mesh = shirt_mesh(shirt, h)
+    c = np.array(h.centre)
+    for side in (-1, 1):  # as generated, the shirt is draped over both arms
+        assert arm_enclosure(mesh.points, mesh.triangles, c, h.tip(side)).enclosed
+    behind = mesh.points + [0.0, 0.05, 0.0]  # the same shirt 5 cm behind the hanger: not on it
+    assert not arm_enclosure(behind, mesh.triangles, c, h.tip(-1)).enclosed
+    lowered = mesh.points - [0.0, 0.0, 0.03]  # hanging below the arm, as a shirt that slid off
+    assert not arm_enclosure(lowered, mesh.triangles, c, h.tip(-1)).enclosed
+    collar = mesh.points[mesh.neckline(shirt)]
+    assert safety_margin(collar, h.tip(-1)) < 0  # the flat collar ends inside the tip
+
+
+def test_start_state_is_half_inserted(vtbt_harness):
+    """Seeded episodes start with the right arm inside the shirt and the left one outside, the
+    clamped right shoulder where the other hand holds it."""
+    from vtbt.backends.mujoco.backend import MujocoBackend
+    from vtbt.robot.interfaces import SceneTruth
+
+    b = MujocoBackend(robot=str(STATION / "setup.yaml"))
+    mesh = shirt_mesh(SHIRTS["medium"], Hanger())
+    starts = []
+    for seed in (0, 1):
+        b.start(seed)
+        t = b.robot.part("truth", SceneTruth).read()
+        V = t.vertices["shirt"]
+        assert arm_enclosure(V, t.labels["faces"], t.points["hanger"], t.points["right_tip"]).enclosed
+        assert not arm_enclosure(V, t.labels["faces"], t.points["hanger"], t.points["left_tip"]).enclosed
+        clamped = clamped_vertices(SHIRTS["medium"], mesh)
+        assert np.abs(V[clamped] - mesh.points[clamped]).max() < 0.01
+        assert safety_margin(V[t.labels["neckline"]], t.points["left_tip"]) < -0.1  # collar far inside the tip
+        starts.append(V)
+    assert np.abs(starts[0] - starts[1]).max() > 0.002  # seeds differ
+
+
+def test_verify_hanging_fails_on_the_start_state(vtbt_harness):
+    res = vtbt_harness.run_skill("verify_hanging", robot=str(STATION / "setup.yaml"), max_time_s=1.0)
+    assert res.status == "FAILURE" and "left 0%" in res.reason, res.reason
+    assert res.outputs["right_enclosed"] is True and res.outputs["left_enclosed"] is False

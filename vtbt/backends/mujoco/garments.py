@@ -1,0 +1,275 @@
+"""Garments as MuJoCo flexes, and the hanger scene of the T-shirt paper (Sec. IV-A).
+
+A T-shirt body is a two-layer triangle mesh (``flexcomp type="direct"``): front (y < 0) and back
+(y > 0) share the side seams and the shoulder seams, so the neckline is a closed boundary loop
+that can be stretched over a hanger, as a real collar is. Sleeves are left out: they hang below
+the hanger and play no part in the enclosing motion. Stiffness is young x thickness (the notes'
+strip test: 50-2000 N/m spans soft to stiff knit).
+
+The hanger lies in the plane y = 0 with its hook up; its right arm is inside the shirt and the
+shirt's right neckline end and right shoulder are clamped to it (the paper fixes the end of the
+right neckline; the other hand holds hanger and shirt). The left arm starts outside: the shirt's
+left half hangs below it. ``python -m vtbt.backends.mujoco.garments`` writes the scenes and their
+settled start states under ``robots/tshirt_hanging/``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import io
+import os
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+
+@dataclass(frozen=True)
+class Hanger:
+    """A wire hanger: hook stem up from the centre, two arms sloping down to the tips."""
+
+    centre: tuple[float, float, float] = (0.80, 0.0, 0.70)
+    half_width_m: float = 0.17
+    drop_m: float = 0.05
+    radius_m: float = 0.007
+    friction: float = 0.6
+
+    def tip(self, side: int) -> np.ndarray:
+        """side -1: the left (free) tip, +1: the right (inserted) one."""
+        cx, cy, cz = self.centre
+        return np.array([cx + side * self.half_width_m, cy, cz - self.drop_m])
+
+    def arm_point(self, side: int, t: float) -> np.ndarray:
+        c = np.array(self.centre, float)
+        return c + t * (self.tip(side) - c)
+
+    def surface_z(self, x: float) -> float:
+        """Height of the arms' top surface above x (continued flat past the tips)."""
+        u = min(abs(x - self.centre[0]), self.half_width_m + 0.02) / self.half_width_m
+        return self.centre[2] - self.drop_m * u + self.radius_m
+
+
+@dataclass(frozen=True)
+class TShirt:
+    name: str
+    columns: int = 17  # across the body
+    rows: int = 15  # down from the shoulders
+    spacing_m: float = 0.025
+    neck: tuple[int, int] = (4, 12)  # neckline between these top-row columns
+    young_pa: float = 1.5e5
+    thickness_m: float = 1.0e-3
+    mass_kg: float = 0.12
+    layer_gap_m: float = 0.012
+    damping: float = 0.02
+    rgba: tuple[float, float, float, float] = (0.30, 0.50, 0.80, 1.0)
+
+    @property
+    def stiffness_n_per_m(self) -> float:
+        return self.young_pa * self.thickness_m
+
+
+# The paper's five shirts (Fig. 5): (a) medium, trained; (b, d) soft small/large; (c, e) stiff.
+SHIRTS = {
+    "medium": TShirt("medium"),
+    "soft_small": TShirt("soft_small", spacing_m=0.0235, young_pa=0.6e5, rgba=(0.85, 0.45, 0.35, 1)),
+    "soft_large": TShirt("soft_large", spacing_m=0.0265, young_pa=0.6e5, rgba=(0.35, 0.7, 0.4, 1)),
+    "stiff_small": TShirt("stiff_small", spacing_m=0.0235, young_pa=1.8e5, thickness_m=2.0e-3,
+                          mass_kg=0.2, rgba=(0.25, 0.25, 0.3, 1)),
+    "stiff_large": TShirt("stiff_large", spacing_m=0.0265, young_pa=1.8e5, thickness_m=2.0e-3,
+                          mass_kg=0.22, rgba=(0.8, 0.75, 0.3, 1)),
+}
+
+
+@dataclass
+class ShirtMesh:
+    points: np.ndarray  # (n, 3) world positions
+    triangles: np.ndarray  # (m, 3)
+    index: dict[tuple, int]  # ("s"|"f"|"b", column, row) -> vertex
+
+    def vertex(self, column: int, row: int, layer: str = "s") -> int:
+        return self.index[("s", column, row)] if ("s", column, row) in self.index else self.index[(layer, column, row)]
+
+    def layer_of(self) -> np.ndarray:
+        """-1 front, +1 back, 0 seam, per vertex."""
+        out = np.zeros(len(self.points), int)
+        for (layer, _, _), i in self.index.items():
+            out[i] = {"f": -1, "b": 1, "s": 0}[layer]
+        return out
+
+    def neckline(self, shirt: TShirt) -> list[int]:
+        """The collar loop: front neck edge left to right, back neck edge right to left."""
+        a, b = shirt.neck
+        return [self.vertex(c, 0, "f") for c in range(a, b + 1)] + [self.vertex(c, 0, "b") for c in range(b - 1, a, -1)]
+
+
+def shirt_mesh(shirt: TShirt, hanger: Hanger) -> ShirtMesh:
+    """Both layers flat in the hanger plane, shoulders draped on the arms, centred on the hook."""
+    nx, nz, s = shirt.columns, shirt.rows, shirt.spacing_m
+    x0 = hanger.centre[0] - 0.5 * (nx - 1) * s
+    index: dict[tuple, int] = {}
+    pts: list[tuple[float, float, float]] = []
+
+    def vid(layer: str, ix: int, iz: int) -> int:
+        shared = ix in (0, nx - 1) or (iz == 0 and (ix <= shirt.neck[0] or ix >= shirt.neck[1]))
+        key = ("s", ix, iz) if shared else (layer, ix, iz)
+        if key not in index:
+            index[key] = len(pts)
+            x = x0 + ix * s
+            y = 0.0 if shared else (-1 if layer == "f" else 1) * shirt.layer_gap_m
+            pts.append((x, y, hanger.surface_z(x) + 0.0025 - iz * s))
+        return index[key]
+
+    tris = []
+    for layer in "fb":
+        for ix in range(nx - 1):
+            for iz in range(nz - 1):
+                a, b, c, d = vid(layer, ix, iz), vid(layer, ix + 1, iz), vid(layer, ix, iz + 1), vid(layer, ix + 1, iz + 1)
+                # outward normals: front faces -y, back faces +y
+                tris += [(a, c, b), (b, c, d)] if layer == "f" else [(a, b, c), (b, d, c)]
+    return ShirtMesh(np.array(pts), np.array(tris), index)
+
+
+def clamped_vertices(shirt: TShirt, mesh: ShirtMesh) -> list[int]:
+    """The right neckline end and the right shoulder seam: held on the hanger by the other hand."""
+    return [mesh.vertex(c, 0) for c in range(shirt.neck[1], shirt.columns)]
+
+
+def scene_xml(shirt: TShirt, hanger: Hanger = Hanger()) -> str:
+    mesh = shirt_mesh(shirt, hanger)
+    cx, cy, cz = hanger.centre
+    hw, dz, r = hanger.half_width_m, hanger.drop_m, hanger.radius_m
+    pts = " ".join(f"{v:.5f}" for v in mesh.points.ravel())
+    tris = " ".join(str(i) for i in mesh.triangles.ravel())
+    clamps = "\n".join(f'    <connect name="clamp_{i}" body1="shirt_{i}" body2="world" anchor="0 0 0" solref="0.008 1"/>'
+                       for i in clamped_vertices(shirt, mesh))
+    rgba = " ".join(f"{c:g}" for c in shirt.rgba)
+    return f"""<!-- Generated by `python -m vtbt.backends.mujoco.garments` (vtbt/backends/mujoco/garments.py):
+     the T-shirt '{shirt.name}' ({shirt.columns}x{shirt.rows} x 2 layers, {shirt.spacing_m * 100:.2f} cm spacing,
+     young x thickness {shirt.stiffness_n_per_m:g} N/m) half on a hanger; the arm mounts at arm_mount. -->
+<mujoco model="tshirt_{shirt.name}">
+  <option timestep="0.004" integrator="discrete" solver="CG" tolerance="1e-6" cone="elliptic" impratio="10"/>
+  <visual><global offwidth="1280" offheight="960"/><quality shadowsize="0"/></visual>
+  <custom><text name="shirt" data="{shirt.name}"/></custom>
+  <worldbody>
+    <light pos="0.6 -1.0 2.0" dir="0 0.5 -1" directional="true"/>
+    <geom name="floor" type="plane" size="2 2 0.05" rgba="0.8 0.8 0.78 1"/>
+    <!-- the arm on a pedestal in front of and left of the hanger, reaching the hanger plane sideways -->
+    <geom name="pedestal" type="cylinder" pos="0.3 -0.45 0.1" size="0.08 0.1" rgba="0.3 0.3 0.32 1"/>
+    <site name="arm_mount" pos="0.3 -0.45 0.2"/>
+    <body name="hanger" pos="{cx} {cy} {cz}">
+      <geom name="hanger_hook" type="capsule" fromto="0 0 0 0 0 0.08" size="0.005" rgba="0.6 0.6 0.62 1"/>
+      <geom name="hanger_right" type="capsule" fromto="0 0 0 {hw} 0 {-dz}" size="{r}" friction="{hanger.friction} 0.01 0.001" rgba="0.6 0.6 0.62 1"/>
+      <geom name="hanger_left" type="capsule" fromto="0 0 0 {-hw} 0 {-dz}" size="{r}" friction="{hanger.friction} 0.01 0.001" rgba="0.6 0.6 0.62 1"/>
+      <body name="hanger_left_tip" pos="{-hw} 0 {-dz}"/>
+      <body name="hanger_right_tip" pos="{hw} 0 {-dz}"/>
+    </body>
+    <!-- RealSense-like camera in front of the hanger (D435 colour at 640 x 480: fx = 615 px) -->
+    <camera name="front" pos="{cx - 0.1} -1.1 0.6" xyaxes="1 0 0 0 0.1 1" fovy="42.66"/>
+    <flexcomp name="shirt" type="direct" dim="2" point="{pts}" element="{tris}" radius="0.002" mass="{shirt.mass_kg}" rgba="{rgba}">
+      <contact condim="4" friction="0.8 0.01 0.001" selfcollide="none" solref="0.004 1"/>
+      <elasticity young="{shirt.young_pa:g}" poisson="0.3" thickness="{shirt.thickness_m:g}" elastic2d="both" damping="{shirt.damping:g}"/>
+    </flexcomp>
+  </worldbody>
+  <equality>
+{clamps}
+    <connect name="grasp_lock" body1="kinova_gen3_2f85/left_finger" body2="shirt_0" anchor="0 0 0" active="false"/>
+  </equality>
+</mujoco>
+"""
+
+
+# -- the hanging station: scenes, setups and settled start states --------------------------------
+
+ROBOT_REL = "../kinova_gen3_2f85"
+
+
+def shirt_of(model: mujoco.MjModel) -> TShirt:
+    """The shirt a composed hanging-station model carries (its ``<custom><text name="shirt">``)."""
+    t = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_TEXT, "shirt")
+    if t < 0:
+        raise ValueError("not a hanging-station model: no <custom><text name='shirt'>")
+    raw = bytes(model.text_data[model.text_adr[t]: model.text_adr[t] + model.text_size[t] - 1])
+    return SHIRTS[raw.decode()]
+
+
+def setup_yaml(shirt: TShirt, scene_file: str) -> str:
+    return f"""# Generated by `python -m vtbt.backends.mujoco.garments` (vtbt/backends/mujoco/garments.py).
+name: tshirt_{shirt.name}
+description: >
+  The T-shirt paper's hanging station: a hanger held in space with its right half inside the
+  '{shirt.name}' T-shirt ({shirt.stiffness_n_per_m:g} N/m, {shirt.spacing_m * 100:.2f} cm mesh), one Gen3 with
+  the tactile gripper. episode.py restores the settled half-inserted state and jitters it per seed.
+scene: {scene_file}
+episode: episode.py
+control_hz: 250
+robots:
+  - {{robot: {ROBOT_REL}, mount: arm_mount}}
+parts:
+  front: {{type: camera, camera: front, width: 640, height: 480}}
+  cloth_lock: {{type: cloth_lock, flex: shirt, pads: [kinova_gen3_2f85/left_pad, kinova_gen3_2f85/right_pad],
+               body: kinova_gen3_2f85/left_finger,
+               equality: grasp_lock, min_force_n: 0.5}}
+  episode: {{type: episode}}
+  truth:
+    type: truth
+    flexes: [shirt]
+    bodies: {{hanger: hanger, left_tip: hanger_left_tip, right_tip: hanger_right_tip, tcp: kinova_gen3_2f85/gripper_base}}
+"""
+
+
+def settle_start_state(setup_path: str, shirt: TShirt, droop_s: float = 2.5, settle_s: float = 1.5) -> dict:
+    """The half-inserted state, made physically: the shirt starts draped on both arms with the left
+    arm's collisions off, so its left half drops through and hangs below that arm; then collisions
+    come back and the shirt settles. Returns the arrays ``episode.py`` restores."""
+    from .backend import MujocoBackend
+
+    b = MujocoBackend(robot=setup_path)
+    b.episode_module = None  # no start state to restore yet: that is what we are making
+    b.start(0)
+    m, d = b.model, b.data
+    left = m.geom("hanger_left").id
+    ct, ca = int(m.geom_contype[left]), int(m.geom_conaffinity[left])
+    m.geom_contype[left] = m.geom_conaffinity[left] = 0
+    b.advance(droop_s)
+    m.geom_contype[left], m.geom_conaffinity[left] = ct, ca
+    b.advance(settle_s)
+    return {"qpos": d.qpos.copy(), "qvel": d.qvel.copy(), "time": np.array(d.time)}
+
+
+def _write_atomic(path: Path, data: bytes) -> None:
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name + ".")
+    with os.fdopen(fd, "wb") as f:
+        f.write(data)
+    os.chmod(tmp, 0o644)
+    os.replace(tmp, path)
+
+
+def write_station(folder: Path, shirts: list[str]) -> None:
+    folder.mkdir(parents=True, exist_ok=True)
+    for name in shirts:
+        shirt = SHIRTS[name]
+        scene_file = f"scene_{name}.xml"
+        _write_atomic(folder / scene_file, scene_xml(shirt).encode())
+        setup_file = folder / ("setup.yaml" if name == "medium" else f"{name}.yaml")
+        _write_atomic(setup_file, setup_yaml(shirt, scene_file).encode())
+        state = settle_start_state(str(setup_file), shirt)
+        buf = io.BytesIO()
+        np.savez_compressed(buf, **state)
+        _write_atomic(folder / f"start_{name}.npz", buf.getvalue())
+        print(f"{setup_file}: {len(shirt_mesh(shirt, Hanger()).points)} vertices, start state settled")
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m vtbt.backends.mujoco.garments",
+                                 description="write the T-shirt hanging station under robots/tshirt_hanging/")
+    ap.add_argument("--out", default=str(Path(__file__).resolve().parents[3] / "robots" / "tshirt_hanging"))
+    ap.add_argument("--shirts", nargs="*", default=list(SHIRTS))
+    ns = ap.parse_args(argv)
+    write_station(Path(ns.out), ns.shirts)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
