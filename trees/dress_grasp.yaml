@@ -32,4 +32,4 @@ root:
       success: all
     - skill: cloth_held
       name: held_by_both
-      params: {hold_s: 1.5, timeout_s: 2.0}
+      params: {hold_s: 1.5, timeout_s: 2.0, min_force_n: 0.5, locks: [left_cloth_lock, right_cloth_lock]}

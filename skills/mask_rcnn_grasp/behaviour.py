@@ -87,6 +87,9 @@ class MaskRcnnGrasp(Skill):
         "position_tol_m": Param("float", 0.01, "a motion that stops this close to its goal counts as arrived", range=(0.0, 0.05)),
         "force_n": Param("float", 30.0, "grip force per finger", range=(1.0, 100.0)),
         "approach_speed_m_s": Param("float", 0.08, "straight-line approach speed", range=(0.005, 0.5)),
+        "min_pinch_n": Param("float", 1.0, "each pad's normal force that confirms a pinch", range=(0.0, None)),
+        "retries": Param("int", 1, "re-grasps of a hand whose pads do not confirm (reopen, go deeper by 1.5 cm)",
+                         range=(0, 3)),
         "confirm_s": Param("float", 1.5, "tactile contact must come this soon after closing", range=(0.1, 10.0)),
         "timeout_s": Param("float", 60.0, "FAILURE if not done by then", range=(1.0, None)),
     }
@@ -98,6 +101,7 @@ class MaskRcnnGrasp(Skill):
         "collar_point": Port("vec3", "collar grasp point in world, m"),
         "edge_point": Port("vec3", "edge grasp point in world, m"),
         "collar_mask": Port("image", "H x W bool: the collar mask the plan used"),
+        "regrasps": Port("int", "re-grasps needed (pads that did not confirm the first time)"),
         "left_grasp_pose": Port("pose", "grasp pose of the left arm (whichever grasp it made)"),
         "right_grasp_pose": Port("pose", "grasp pose of the right arm"),
     }
@@ -135,10 +139,11 @@ class MaskRcnnGrasp(Skill):
         if not collar:
             raise VtbtError("no collar segmented")
         _, cm = max(collar, key=lambda t: t[0])
-        p1 = collar_grasp_point(backproject(cm, f.depth_m, f.K, f.X_WC))
+        edges_W = [backproject(m, f.depth_m, f.K, f.X_WC) for m in edges]
+        p1 = collar_grasp_point(backproject(cm, f.depth_m, f.K, f.X_WC), edges_W)
         if p1 is None:
             raise VtbtError("collar mask has too few points with depth")
-        p2 = edge_grasp_point([backproject(m, f.depth_m, f.K, f.X_WC) for m in edges], p1, self.p["edge_drop_m"])
+        p2 = edge_grasp_point(edges_W, p1, self.p["edge_drop_m"])
         if p2 is None:
             raise VtbtError(f"no edge segmented next to the collar grasp point {np.round(p1, 3).tolist()}")
         arms = list(self.p["arms"])
@@ -166,6 +171,7 @@ class MaskRcnnGrasp(Skill):
         self.steps: list[tuple[str, Any]] = []
         self.motion = None
         self.wait_until = 0.0
+        self.regrasps = 0
         try:
             self.pl = self.plan()
         except VtbtError as e:
@@ -189,7 +195,7 @@ class MaskRcnnGrasp(Skill):
             pre = X.copy()
             pre[:3, 3] = X[:3, 3] - self.p["pre_grasp_m"] * approach
             self.steps += [("open", hand), ("joints", (hand, pre)), ("linear", (hand, X)), ("close", hand),
-                           ("confirm", hand)]
+                           ("confirm", (hand, X, pre, self.p["retries"]))]
         self.current: tuple[str, Any] | None = None
 
     def _start(self, step: tuple[str, Any]) -> None:
@@ -224,20 +230,29 @@ class MaskRcnnGrasp(Skill):
             while True:
                 if self.current is None:
                     if not self.steps:
+                        self.write("regrasps", self.regrasps)
                         return Status.SUCCESS
                     self.current = self.steps.pop(0)
                     self._start(self.current)
                 kind, arg = self.current
                 if kind == "confirm":
-                    pads = self.hands[arg]["pads"]
-                    frames = [p.read() for p in pads]
-                    if all(fr.contact for fr in frames):
+                    hand, X, pre, retries = arg
+                    frames = [p.read() for p in self.hands[hand]["pads"]]
+                    if all(fr.contact and fr.normal_force_n >= self.p["min_pinch_n"] for fr in frames):
                         self.current = None
                         continue
-                    if self.clock_s() > self.wait_until:
-                        forces = ", ".join(f"{fr.normal_force_n:.2f}" for fr in frames)
-                        return self.fail(f"{arg} gripper closed but its pads feel no cloth (normal forces {forces} N)")
-                    return Status.RUNNING
+                    if self.clock_s() <= self.wait_until:
+                        return Status.RUNNING
+                    forces = ", ".join(f"{fr.normal_force_n:.2f}" for fr in frames)
+                    if retries <= 0:
+                        return self.fail(f"{hand} gripper closed but its pads do not pinch cloth (normal forces {forces} N)")
+                    deeper = X.copy()
+                    deeper[:3, 3] += 0.015 * X[:3, 2]  # further along the approach
+                    self.steps[:0] = [("open", hand), ("linear", (hand, pre)), ("linear", (hand, deeper)), ("close", hand),
+                                      ("confirm", (hand, deeper, pre, retries - 1))]
+                    self.regrasps += 1
+                    self.current = None
+                    continue
                 st = self.motion
                 if st.state == "running":
                     return Status.RUNNING

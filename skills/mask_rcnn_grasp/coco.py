@@ -18,23 +18,11 @@ CATEGORIES = [{"id": 1, "name": "collar"}, {"id": 2, "name": "edge"}]
 
 def rle_encode(mask: np.ndarray) -> dict[str, Any]:
     m = np.asarray(mask, bool)
-    flat = m.flatten(order="F").astype(np.int8)
-    change = np.flatnonzero(np.diff(np.r_[0, flat, 1 - flat[-1] if flat.size else 0]))
-    runs = np.diff(np.r_[0, change])
-    counts = runs.tolist()
-    if flat.size and flat[0] == 1:
-        counts = [0] + counts
-    counts = counts[: _ncount(counts, flat.size)]
+    flat = m.flatten(order="F")
+    change = np.flatnonzero(flat[1:] != flat[:-1]) + 1
+    runs = np.diff(np.r_[0, change, flat.size]).tolist()
+    counts = ([0] + runs) if flat.size and flat[0] else runs
     return {"size": [int(m.shape[0]), int(m.shape[1])], "counts": [int(c) for c in counts]}
-
-
-def _ncount(counts: list[int], total: int) -> int:
-    s = 0
-    for i, c in enumerate(counts):
-        s += c
-        if s >= total:
-            return i + 1
-    return len(counts)
 
 
 def rle_decode(rle: dict[str, Any]) -> np.ndarray:

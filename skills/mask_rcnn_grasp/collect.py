@@ -10,8 +10,8 @@ settles (each one a different cloth shape), then the next episode. Per image it 
 - ``labels/NNNNNN.json``: instance masks (COCO uncompressed RLE) of the collar and the two
   back-opening edges (the camera's labelled-region masks: projected, z-buffered cloth triangles),
   the corners' and the grippers' pixels with visibility, the user's shoulder/elbow/hand pixels, the
-  clips' (hanging points') pixels, the camera's K and pose, and the 3-D ground-truth collar grasp
-  point (median of the gown's top two rows between the clips).
+  clips' (hanging points') pixels, the camera's K and pose, the 3-D ground-truth collar grasp
+  point (on the top two rows, 7 cm of collar in from the end clip) and those rows' vertices.
 
 The command runs that tree (``vtbt run``), then assembles ``annotations.json`` (COCO: images,
 annotations, categories, plus ``extras`` per image) and ``dataset.json`` (the command line, counts,
@@ -45,15 +45,19 @@ from vtbt.robot.interfaces import Arm, Camera, Episode, SceneTruth
 from . import coco
 from .geometry import project
 
-NY = 27  # gown grid rows (robots/dressing_gown/scene.xml)
+NX, NY = 20, 27  # gown grid columns and rows (robots/dressing_gown/scene.xml); vertex = ix * NY + iy
+
+
+INBOARD_COLUMNS = 2  # the first hand grasps the collar 2 columns (7 cm of cloth) in from the end clip
 
 
 def gt_collar_grasp(truth: Any) -> np.ndarray:
-    """Ground-truth first-hand grasp point: median of the top two collar rows between the clips."""
+    """Ground-truth first-hand grasp point near the hanging point: on the collar's top two rows,
+    ``INBOARD_COLUMNS`` columns in from the clip at the collar's end (the clip the edge hangs from)."""
     P = truth.vertices["gown"]
-    a, b = sorted(truth.episode["hook_columns"])
-    ids = [ix * NY + iy for ix in range(a, b + 1) for iy in (NY - 2, NY - 1)]
-    return np.median(P[ids], axis=0)
+    outer = truth.episode["hook_columns"][0]
+    ix = outer + INBOARD_COLUMNS if outer == 0 else outer - INBOARD_COLUMNS
+    return P[[ix * NY + NY - 2, ix * NY + NY - 1]].mean(axis=0)
 
 
 def _visible(P: np.ndarray, K: np.ndarray, X_WC: np.ndarray, depth: np.ndarray, tol_m: float = 0.03) -> list:
@@ -163,6 +167,7 @@ class CollectDressingSeg(PartSkill):
                 "user_keypoints": dict(zip(("shoulder", "elbow", "hand"), _visible(user, f.K, f.X_WC, f.depth_m, 0.08))),
                 "hanging_points": _visible(clip_pts, f.K, f.X_WC, f.depth_m),
                 "collar_grasp_W": g.round(5).tolist(),
+                "collar_top_rows_W": P[[ix * NY + iy for ix in range(NX) for iy in (NY - 2, NY - 1)]].round(4).tolist(),
                 "collar_grasp_px": _visible(g[None], f.K, f.X_WC, f.depth_m)[0],
             },
         }

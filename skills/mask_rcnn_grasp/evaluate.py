@@ -5,9 +5,9 @@ On held-out renders (a ``vtbt collect dressing-seg`` folder made with another se
 - **AP50** per class (collar, edge): masks thresholded at p > 0.5, IoU >= 0.5, COCO 101-point AP
   over all images (``coco.ap50``, written here: pycocotools is not installed).
 - **grasp-point error**: the first hand's grasp point chosen from the highest-scoring predicted
-  collar mask (``geometry.collar_grasp_point``, the skill's rule) back-projected with the render's
-  depth, against the ground truth (``collect.gt_collar_grasp``: the collar's top two rows between
-  the clips, from the simulator); median and 90th percentile in cm. An image with no collar
+  collar mask and the edge masks scoring >= 0.5 (``geometry.collar_grasp_point``, the skill's
+  rule) back-projected with the render's depth, against the ground truth (``collect.gt_collar_grasp``:
+  on the collar's top two rows, 2 columns = 7 cm of cloth in from the end clip, from the simulator); median and 90th percentile in cm. An image with no collar
   detection counts as a miss (reported, and excluded from the median).
 - **inference time** per image: the network's forward pass on one 240 x 320 image, 2 threads.
 """
@@ -59,8 +59,10 @@ def evaluate(model: Any, data: Any, progress: bool = False) -> dict[str, Any]:
             misses += 1
             continue
         _, m = max(collar, key=lambda t: t[0])
-        P = backproject(m, data.depth(i), np.array(ex["K"]), np.array(ex["X_WC"]))
-        g = collar_grasp_point(P)
+        K, X_WC, depth = np.array(ex["K"]), np.array(ex["X_WC"]), data.depth(i)
+        edges = [backproject(em, depth, K, X_WC) for lab, s, em in zip(pred["labels"], pred["scores"], pred["masks"])
+                 if lab == 2 and s >= 0.5]
+        g = collar_grasp_point(backproject(m, depth, K, X_WC), edges)
         if g is None:
             misses += 1
             continue

@@ -6,8 +6,11 @@ hanging point*; the second hand grasps the segmented edge *next to the first han
 
 - ``collar_grasp_point``: back-project the collar mask with depth; the hanging stretch of the collar
   is the part at clip height - points within ``band_m`` of the highest collar point (the free rest
-  of the collar droops below it). The grasp point is the median of that stretch (robust to a few
-  stray mask pixels), nudged to the middle of the collar band's height.
+  of the collar droops below it). Its clipped end is the end where the edge that reaches highest
+  meets it (the edge under the end clip hangs from the rail; the free end's edge hangs lower). The
+  grasp point is the median of the stretch's points ``inboard_m`` in from that end - near the
+  hanging point, with room for the second hand on the edge below it - at ``below_top_m`` under the
+  collar's top edge there (a 1.9 cm pad centred there lies wholly on the collar).
 - ``edge_grasp_point``: back-project each edge mask; keep the edge instance whose points come
   closest to the first grasp point; on it, the points between ``drop_m`` and ``drop_m + 5 cm``
   below the first grasp point; their median.
@@ -40,15 +43,39 @@ def project(P_W: np.ndarray, K: np.ndarray, X_WC: np.ndarray) -> tuple[np.ndarra
     return uv, z
 
 
-def collar_grasp_point(points_W: np.ndarray, band_m: float = 0.02) -> np.ndarray | None:
+def collar_grasp_point(points_W: np.ndarray, edges_W: list[np.ndarray] | None = None, band_m: float = 0.02,
+                       inboard_m: float = 0.065, below_top_m: float = 0.0175) -> np.ndarray | None:
+    """First-hand grasp point on a collar hung by clips at one end (see the module docstring)."""
     if len(points_W) < 10:
         return None
     z = points_W[:, 2]
     top = np.percentile(z, 99)  # the highest collar points, ignoring a few outliers
-    stretch = points_W[z >= top - band_m]
-    if len(stretch) < 5:
+    band = points_W[z >= top - band_m]
+    if len(band) < 5:
         return None
-    return np.median(stretch, axis=0)
+    y_lo, y_hi = np.percentile(band[:, 1], [1, 99])
+    # the clipped end: where the edge that reaches highest meets the collar
+    best = None
+    for P in edges_W or []:
+        if len(P) >= 10:
+            e_top = np.percentile(P[:, 2], 98)
+            if best is None or e_top > best[0]:
+                best = (e_top, float(np.median(P[:, 1])))
+    def at(sel: np.ndarray) -> np.ndarray:
+        p = np.median(sel, axis=0)
+        p[2] = np.percentile(sel[:, 2], 95) - below_top_m  # the collar's top edge there, minus a pad's half
+        return p
+
+    if best is None:
+        return at(band)
+    toward = 1.0 if abs(best[1] - y_lo) < abs(best[1] - y_hi) else -1.0  # +1: clipped end at y_lo
+    y_end = y_lo if toward > 0 else y_hi
+    target = y_end + toward * inboard_m
+    for half in (0.012, 0.025):
+        sel = band[np.abs(band[:, 1] - target) < half]
+        if len(sel) >= 5:
+            return at(sel)
+    return None
 
 
 def edge_grasp_point(edges_W: list[np.ndarray], first_W: np.ndarray, drop_m: float = 0.06,
