@@ -38,7 +38,7 @@ def randomize(model: mujoco.MjModel, data: mujoco.MjData, rng: np.random.Generat
     data.qvel[:] = 0.0
     f = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_FLEX, "shirt")
     v0, n = model.flex_vertadr[f], model.flex_vertnum[f]
-    kick = rng.normal(0.0, 0.08, 3) + rng.normal(0.0, 0.03, (n, 3))  # m/s: a shared swing plus noise
+    kick = (rng.normal(0.0, 0.03, 3) + rng.normal(0.0, 0.005, (n, 3))) * [1.0, 0.0, 1.0]  # in the hanger plane  # m/s: a shared swing plus noise
     cloth = np.zeros(model.nv, bool)
     for i, b in enumerate(model.flex_vertbodyid[v0:v0 + n]):
         adr = model.jnt_dofadr[model.body_jntadr[b]]
@@ -47,7 +47,7 @@ def randomize(model: mujoco.MjModel, data: mujoco.MjData, rng: np.random.Generat
     robot_q = ~cloth[:model.nq] if model.nq == model.nv else None
     q_robot = data.qpos.copy()
     mujoco.mj_forward(model, data)
-    for _ in range(int(0.6 / model.opt.timestep)):  # the nudge dies down; the robot is held where it is
+    for _ in range(int(0.4 / model.opt.timestep)):  # the nudge dies down; the robot is held where it is
         mujoco.mj_step(model, data)
         if robot_q is not None:
             data.qpos[robot_q] = q_robot[robot_q]

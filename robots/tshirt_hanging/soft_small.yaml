@@ -2,20 +2,20 @@
 name: tshirt_soft_small
 description: >
   The T-shirt paper's hanging station: a hanger held in space with its right half inside the
-  'soft_small' T-shirt (60 N/m, 2.35 cm mesh), one Gen3 with
+  'soft_small' T-shirt (60 N/m, 3.13 cm mesh), one Gen3 with
   the tactile gripper. episode.py restores the settled half-inserted state and jitters it per seed.
 scene: scene_soft_small.xml
 episode: episode.py
-control_hz: 250
+control_hz: 500
 robots:
-  - {robot: ../kinova_gen3_2f85, mount: arm_mount}
+  - {robot: ../kinova_gen3_2f140, mount: arm_mount}
 parts:
   front: {type: camera, camera: front, width: 640, height: 480}
-  cloth_lock: {type: cloth_lock, flex: shirt, pads: [kinova_gen3_2f85/left_pad, kinova_gen3_2f85/right_pad],
-               body: kinova_gen3_2f85/left_finger,
-               equality: grasp_lock, min_force_n: 0.5}
+  cloth_lock: {type: cloth_lock, flex: shirt, pads: [kinova_gen3_2f140/left_pad, kinova_gen3_2f140/right_pad],
+               body: kinova_gen3_2f140/left_finger,
+               equality: grasp_lock, min_force_n: 0.1, check_hz: 500, release_gap_m: 0.004}
   episode: {type: episode}
   truth:
     type: truth
     flexes: [shirt]
-    bodies: {hanger: hanger, left_tip: hanger_left_tip, right_tip: hanger_right_tip, tcp: kinova_gen3_2f85/gripper_base}
+    bodies: {hanger: hanger, left_tip: hanger_left_tip, right_tip: hanger_right_tip, tcp: kinova_gen3_2f140/gripper_base}

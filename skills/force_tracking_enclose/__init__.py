@@ -1,7 +1,9 @@
-"""``force_tracking_enclose``: T-shirt paper Algorithm 2 (tactile field, Eq. 3 affine fit, Eq. 4 shift).
+"""``force_tracking_enclose``: T-shirt paper Algorithm 2 (tactile field, Eq. 3 affine fit, Eq. 4 shift)
+and its two baselines (fixed-position, local force-gradient), driving the arm through the
+enclosing motion."""
 
-This slice ships the numerical core (``model.py``); the skill that drives the arm through the
-enclosing motion comes with the T-shirt scene.
-"""
+from . import train  # noqa: F401 - registers `vtbt train tactile-field`
+from .behaviour import ForceTrackingEnclose
+from .scan import TactileFieldScan
 
-from . import train  # noqa: E402,F401 - registers `vtbt train tactile-field`
+__all__ = ["ForceTrackingEnclose", "TactileFieldScan"]

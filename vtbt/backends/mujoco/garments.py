@@ -30,7 +30,7 @@ import numpy as np
 class Hanger:
     """A wire hanger: hook stem up from the centre, two arms sloping down to the tips."""
 
-    centre: tuple[float, float, float] = (0.80, 0.0, 0.70)
+    centre: tuple[float, float, float] = (0.70, 0.0, 0.70)
     half_width_m: float = 0.17
     drop_m: float = 0.05
     radius_m: float = 0.007
@@ -54,15 +54,16 @@ class Hanger:
 @dataclass(frozen=True)
 class TShirt:
     name: str
-    columns: int = 17  # across the body
-    rows: int = 15  # down from the shoulders
-    spacing_m: float = 0.025
-    neck: tuple[int, int] = (4, 12)  # neckline between these top-row columns
+    columns: int = 13  # across the body
+    rows: int = 11  # down from the shoulders
+    spacing_m: float = 0.0333
+    neck: tuple[int, int] = (3, 9)  # neckline between these top-row columns
     young_pa: float = 1.5e5
     thickness_m: float = 1.0e-3
     mass_kg: float = 0.12
     layer_gap_m: float = 0.012
     damping: float = 0.02
+    self_collide: str = "auto"  # the two layers must not pass through each other
     rgba: tuple[float, float, float, float] = (0.30, 0.50, 0.80, 1.0)
 
     @property
@@ -73,11 +74,11 @@ class TShirt:
 # The paper's five shirts (Fig. 5): (a) medium, trained; (b, d) soft small/large; (c, e) stiff.
 SHIRTS = {
     "medium": TShirt("medium"),
-    "soft_small": TShirt("soft_small", spacing_m=0.0235, young_pa=0.6e5, rgba=(0.85, 0.45, 0.35, 1)),
-    "soft_large": TShirt("soft_large", spacing_m=0.0265, young_pa=0.6e5, rgba=(0.35, 0.7, 0.4, 1)),
-    "stiff_small": TShirt("stiff_small", spacing_m=0.0235, young_pa=1.8e5, thickness_m=2.0e-3,
+    "soft_small": TShirt("soft_small", spacing_m=0.0313, young_pa=0.6e5, rgba=(0.85, 0.45, 0.35, 1)),
+    "soft_large": TShirt("soft_large", spacing_m=0.0353, young_pa=0.6e5, rgba=(0.35, 0.7, 0.4, 1)),
+    "stiff_small": TShirt("stiff_small", spacing_m=0.0313, young_pa=1.8e5, thickness_m=2.0e-3,
                           mass_kg=0.2, rgba=(0.25, 0.25, 0.3, 1)),
-    "stiff_large": TShirt("stiff_large", spacing_m=0.0265, young_pa=1.8e5, thickness_m=2.0e-3,
+    "stiff_large": TShirt("stiff_large", spacing_m=0.0353, young_pa=1.8e5, thickness_m=2.0e-3,
                           mass_kg=0.22, rgba=(0.8, 0.75, 0.3, 1)),
 }
 
@@ -156,8 +157,8 @@ def scene_xml(shirt: TShirt, hanger: Hanger = Hanger()) -> str:
     <light pos="0.6 -1.0 2.0" dir="0 0.5 -1" directional="true"/>
     <geom name="floor" type="plane" size="2 2 0.05" rgba="0.8 0.8 0.78 1"/>
     <!-- the arm on a pedestal in front of and left of the hanger, reaching the hanger plane sideways -->
-    <geom name="pedestal" type="cylinder" pos="0.3 -0.45 0.1" size="0.08 0.1" rgba="0.3 0.3 0.32 1"/>
-    <site name="arm_mount" pos="0.3 -0.45 0.2"/>
+    <geom name="pedestal" type="cylinder" pos="0.35 -0.4 0.05" size="0.08 0.05" rgba="0.3 0.3 0.32 1"/>
+    <site name="arm_mount" pos="0.35 -0.4 0.1"/>
     <body name="hanger" pos="{cx} {cy} {cz}">
       <geom name="hanger_hook" type="capsule" fromto="0 0 0 0 0 0.08" size="0.005" rgba="0.6 0.6 0.62 1"/>
       <geom name="hanger_right" type="capsule" fromto="0 0 0 {hw} 0 {-dz}" size="{r}" friction="{hanger.friction} 0.01 0.001" rgba="0.6 0.6 0.62 1"/>
@@ -166,15 +167,19 @@ def scene_xml(shirt: TShirt, hanger: Hanger = Hanger()) -> str:
       <body name="hanger_right_tip" pos="{hw} 0 {-dz}"/>
     </body>
     <!-- RealSense-like camera in front of the hanger (D435 colour at 640 x 480: fx = 615 px) -->
+    <!-- two boards that keep the shirt flat while its start state is made: they collide with nothing
+         (bit 2 only) until settle_start_state sets their conaffinity -->
+    <geom name="board_front" type="box" pos="{cx} -0.04 0.4" size="0.6 0.02 0.4" contype="2" conaffinity="2" rgba="0 0 0 0"/>
+    <geom name="board_back" type="box" pos="{cx} 0.04 0.4" size="0.6 0.02 0.4" contype="2" conaffinity="2" rgba="0 0 0 0"/>
     <camera name="front" pos="{cx - 0.1} -1.1 0.6" xyaxes="1 0 0 0 0.1 1" fovy="42.66"/>
     <flexcomp name="shirt" type="direct" dim="2" point="{pts}" element="{tris}" radius="0.002" mass="{shirt.mass_kg}" rgba="{rgba}">
-      <contact condim="4" friction="0.8 0.01 0.001" selfcollide="none" solref="0.004 1"/>
+      <contact condim="4" friction="0.8 0.01 0.001" selfcollide="{shirt.self_collide}" solref="0.004 1"/>
       <elasticity young="{shirt.young_pa:g}" poisson="0.3" thickness="{shirt.thickness_m:g}" elastic2d="both" damping="{shirt.damping:g}"/>
     </flexcomp>
   </worldbody>
   <equality>
 {clamps}
-    <connect name="grasp_lock" body1="kinova_gen3_2f85/left_finger" body2="shirt_0" anchor="0 0 0" active="false"/>
+    <connect name="grasp_lock" body1="kinova_gen3_2f140/left_finger" body2="shirt_0" anchor="0 0 0" active="false"/>
   </equality>
 </mujoco>
 """
@@ -182,7 +187,7 @@ def scene_xml(shirt: TShirt, hanger: Hanger = Hanger()) -> str:
 
 # -- the hanging station: scenes, setups and settled start states --------------------------------
 
-ROBOT_REL = "../kinova_gen3_2f85"
+ROBOT_REL = "../kinova_gen3_2f140"
 
 
 def shirt_of(model: mujoco.MjModel) -> TShirt:
@@ -203,19 +208,19 @@ description: >
   the tactile gripper. episode.py restores the settled half-inserted state and jitters it per seed.
 scene: {scene_file}
 episode: episode.py
-control_hz: 250
+control_hz: 500
 robots:
   - {{robot: {ROBOT_REL}, mount: arm_mount}}
 parts:
   front: {{type: camera, camera: front, width: 640, height: 480}}
-  cloth_lock: {{type: cloth_lock, flex: shirt, pads: [kinova_gen3_2f85/left_pad, kinova_gen3_2f85/right_pad],
-               body: kinova_gen3_2f85/left_finger,
-               equality: grasp_lock, min_force_n: 0.5}}
+  cloth_lock: {{type: cloth_lock, flex: shirt, pads: [kinova_gen3_2f140/left_pad, kinova_gen3_2f140/right_pad],
+               body: kinova_gen3_2f140/left_finger,
+               equality: grasp_lock, min_force_n: 0.1, check_hz: 500, release_gap_m: 0.004}}
   episode: {{type: episode}}
   truth:
     type: truth
     flexes: [shirt]
-    bodies: {{hanger: hanger, left_tip: hanger_left_tip, right_tip: hanger_right_tip, tcp: kinova_gen3_2f85/gripper_base}}
+    bodies: {{hanger: hanger, left_tip: hanger_left_tip, right_tip: hanger_right_tip, tcp: kinova_gen3_2f140/gripper_base}}
 """
 
 
@@ -230,11 +235,15 @@ def settle_start_state(setup_path: str, shirt: TShirt, droop_s: float = 2.5, set
     b.start(0)
     m, d = b.model, b.data
     left = m.geom("hanger_left").id
+    boards = [m.geom("board_front").id, m.geom("board_back").id]
     ct, ca = int(m.geom_contype[left]), int(m.geom_conaffinity[left])
     m.geom_contype[left] = m.geom_conaffinity[left] = 0
+    m.geom_conaffinity[boards] = 3  # a shirt hangs flat, not crumpled
     b.advance(droop_s)
     m.geom_contype[left], m.geom_conaffinity[left] = ct, ca
     b.advance(settle_s)
+    m.geom_conaffinity[boards] = 2
+    b.advance(0.1)
     return {"qpos": d.qpos.copy(), "qvel": d.qvel.copy(), "time": np.array(d.time)}
 
 

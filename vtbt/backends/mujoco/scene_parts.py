@@ -74,7 +74,9 @@ class MujocoLatch:
 class MujocoClothLock:
     """Settings: ``flex``, ``pads`` (two geom names), ``body`` (the finger body that holds),
     ``equality`` (a connect equality with that body as body1), ``min_force_n`` (1.0),
-    ``check_hz`` (100): how often the pads' contacts are examined."""
+    ``check_hz`` (100): how often the pads' contacts are examined, ``release_gap_m`` (unset): if
+    given, a held lock lets go only once the pads are this much further apart than when it engaged
+    (the gripper opened), so a cloth whose contacts flicker under load is not dropped."""
 
     def __init__(self, name: str, settings: dict[str, Any], model: mujoco.MjModel, data: mujoco.MjData):
         self.name, self.model, self.data = name, model, data
@@ -95,6 +97,9 @@ class MujocoClothLock:
         if m.eq_type[self.eq] != mujoco.mjtEq.mjEQ_CONNECT or m.eq_obj1id[self.eq] != self.body:
             raise VtbtError(f"cloth_lock part '{name}': equality '{eq}' must be a connect with body1 '{body}'")
         self.min_force_n = float(settings.get("min_force_n", 1.0))
+        gap = settings.get("release_gap_m")
+        self.release_gap_m = None if gap is None else float(gap)
+        self.gap_at_lock = 0.0
         self.every = max(1, round(1.0 / (float(settings.get("check_hz", 100.0)) * m.opt.timestep)))
         self.v0 = m.flex_vertadr[self.flex]
         self.vert_body = m.flex_vertbodyid[self.v0: self.v0 + m.flex_vertnum[self.flex]]
@@ -128,7 +133,11 @@ class MujocoClothLock:
         d = self.data
         self.force, p = self._pinch()
         if self.vertex >= 0:
-            if self.force <= 0.0:  # a pad left the cloth: the gripper opened
+            if self.release_gap_m is not None:  # released when the fingers open, not on a contact flicker
+                opened = self._pad_gap() > self.gap_at_lock + self.release_gap_m
+            else:
+                opened = self.force <= 0.0  # a pad left the cloth: the gripper opened
+            if opened:
                 d.eq_active[self.eq] = 0
                 self.vertex = -1
             return
@@ -143,6 +152,10 @@ class MujocoClothLock:
         m.eq_data[self.eq, 3:6] = 0.0  # the vertex body's origin
         d.eq_active[self.eq] = 1
         self.vertex = v
+        self.gap_at_lock = self._pad_gap()
+
+    def _pad_gap(self) -> float:
+        return float(np.linalg.norm(self.data.geom_xpos[self.pads[0]] - self.data.geom_xpos[self.pads[1]]))
 
     def state(self) -> ClothLockState:
         return ClothLockState(self.data.time, self.vertex >= 0, self.vertex, self.force)

@@ -77,9 +77,25 @@ class MujocoTactile:
             fw = c.frame.reshape(3, 3).T @ f6[:3]  # on geom2, world frame
             total += fw if c.geom[1] == self.pad else -fw
             cloth = cloth or bool(c.flex[0] >= 0 or c.flex[1] >= 0)
+        total += self._held_force()
         normal = float(total @ R[:, 2])  # object pushes the gel toward its camera (+z)
         shear = np.array([total @ R[:, 0], -(total @ R[:, 1])])  # image u = camera x, v = -camera y
         return max(normal, 0.0), shear, cloth
+
+    def _held_force(self) -> np.ndarray:
+        """Force (world) that active connect equalities hanging on this pad's finger carry: a
+        simulated cloth grasp lock stands in for the friction of the pinch, so the gel feels it."""
+        m, d = self.model, self.data
+        if not m.neq:
+            return np.zeros(3)
+        out = np.zeros(3)
+        body = m.geom_bodyid[self.pad]
+        rows = d.efc_type[:d.nefc] == mujoco.mjtConstraint.mjCNSTR_EQUALITY
+        for e in np.flatnonzero((m.eq_obj1id == body) & (m.eq_type == mujoco.mjtEq.mjEQ_CONNECT) & (d.eq_active != 0)):
+            f = d.efc_force[:d.nefc][rows & (d.efc_id[:d.nefc] == e)]
+            if f.size == 3:
+                out -= f  # the constraint's force on body1 (the finger), as the cloth pulls it
+        return out
 
     def surface(self) -> np.ndarray:
         """Distance (m) of whatever faces the gel, from the gel surface, per pixel."""

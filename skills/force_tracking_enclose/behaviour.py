@@ -1,0 +1,190 @@
+"""The enclosing motion (T-shirt paper, Sec. III-D/E and IV-C): the arm, holding the shirt, walks a
+trajectory in the hanger plane one waypoint at a time and reads the pad's shear at each.
+
+Three ways to choose the next waypoint, one skill so that all three see the same robot, the same
+sensor and the same safety limit:
+
+- ``tracking`` (the paper's method, Algorithm 2): the demonstration's trajectory shifted by ``w``,
+  re-optimised after each measurement through the online-corrected tactile field (model.py).
+- ``fixed``: the demonstration's trajectory as it is, relative to the grasp (the paper's nominal
+  baseline).
+- ``gradient``: local exploration (the paper's Sec. IV-C baseline): at each waypoint step +-1 cm
+  along both plane axes, estimate dF/dx from the four readings, and correct the shift by the
+  least-squares step that would bring the force to the demonstration's.
+
+Forces are the paper's proxy: the mean marker displacement over the 7 x 9 grid (pixels, image axes
+of a pad held at a fixed orientation). A reading above ``force_limit_px`` stops the arm at once
+and fails: the shirt, hanger and gel must never be overloaded.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Iterator
+
+import numpy as np
+from py_trees.common import Status
+
+from skills.common.poses import pose
+from vtbt.bt.ports import REQUIRED, Param, Port
+from vtbt.bt.registry import register_skill
+from vtbt.bt.skill import Skill
+from vtbt.errors import VtbtError
+from vtbt.robot.interfaces import Arm, TactileSensor
+from vtbt.robot.messages import MotionStatus
+
+from .demo import load_demo
+from .model import ForceTracker
+
+
+def plane_force(frame: Any) -> np.ndarray:
+    """The paper's shear proxy: mean marker displacement (px), in the pad image's (u, v) axes."""
+    return np.asarray(frame.marker_disp_px, float).mean(axis=0)
+
+
+@register_skill("force_tracking_enclose")
+class ForceTrackingEnclose(Skill):
+    """Walk the enclosing trajectory from ``x_grasp`` while reading the pad's shear.
+
+    SUCCESS at the trajectory's end (the gripper still closed: releasing is the tree's step);
+    FAILURE if a motion fails, the force limit is exceeded, or on timeout.
+    """
+
+    params = {
+        "arm": Param("str", "arm", "robot part that moves"),
+        "pad": Param("str", "left_pad", "tactile part whose shear is tracked"),
+        "method": Param("str", "tracking", "tracking (Algorithm 2), fixed (nominal) or gradient (local exploration)",
+                        choices=("tracking", "fixed", "gradient")),
+        "demo": Param("str", REQUIRED, "demonstration file (vtbt collect tshirt-demo): X_d, F_d"),
+        "field": Param("str", "", "tactile field N_o (vtbt train tactile-field); tracking only"),
+        "affine": Param("bool", False, "Eq. 4 with a full affine M instead of M = I"),
+        "rpy_deg": Param("vec3", [0.0, 0.0, 0.0], "tool orientation held through the motion"),
+        "plane_y": Param("float", 0.0, "the hanger plane (world y, m)", range=(None, None)),
+        "speed_m_s": Param("float", 0.05, "speed between waypoints", range=(0.001, 0.5)),
+        "settle_s": Param("float", 0.15, "wait at each waypoint before reading the pad", range=(0.0, None)),
+        "force_limit_px": Param("float", 10.0, "abort above this mean marker displacement", range=(0.0, None)),
+        "explore_m": Param("float", 0.01, "gradient: exploration step", range=(1e-4, 0.1)),
+        "timeout_s": Param("float", 120.0, "FAILURE if the motion takes longer", range=(0.0, None)),
+    }
+    inputs = {
+        "x_grasp": Port("vec3", "where the shirt was grasped (world, m): the trajectory is relative to it"),
+    }
+    outputs = {
+        "trajectory": Port("list", "waypoints reached, world (x, z) in the hanger plane"),
+        "forces": Port("list", "shear proxy measured at each waypoint (px)"),
+        "peak_force_px": Port("float", "largest shear proxy seen"),
+    }
+
+    def setup(self, **kwargs: Any) -> None:
+        robot = self.ctx.robot
+        if robot is None:
+            raise VtbtError("skill 'force_tracking_enclose' needs a robot")
+        self.arm = robot.part(self.p["arm"], Arm)
+        self.pad = robot.part(self.p["pad"], TactileSensor)
+        self.X_d, self.F_d = load_demo(self.p["demo"])
+        self.field = None
+        if self.p["method"] == "tracking":
+            if not self.p["field"]:
+                raise VtbtError("force_tracking_enclose: method 'tracking' needs param 'field' (vtbt train tactile-field)")
+            from .train import load_field
+
+            self.field = load_field(self.p["field"])
+
+    def initialise(self) -> None:
+        super().initialise()
+        self.deadline = self.clock_s() + self.p["timeout_s"]
+        self.waiting: MotionStatus | None = None
+        self.until = -1.0
+        self.visited: list[list[float]] = []
+        self.forces: list[list[float]] = []
+        self.peak = 0.0
+        self.steps = self._walk()
+
+    # -- motion helpers ------------------------------------------------------------------------
+    def _world(self, x: np.ndarray) -> np.ndarray:
+        return np.array([self.origin[0] + x[0], self.p["plane_y"], self.origin[2] + x[1]])
+
+    def _wait(self, st: MotionStatus) -> Iterator[None]:
+        self.waiting = st
+        yield
+        if st.state == "aborted":
+            raise VtbtError(f"motion aborted: {st.reason}")
+
+    def _go(self, x: np.ndarray) -> Iterator[None]:
+        """Move to plane point ``x`` (relative to the grasp), settle, read the pad: self.F."""
+        yield from self._wait(self.arm.move_linear(pose(self._world(x), self.p["rpy_deg"]),
+                                                   speed_m_s=self.p["speed_m_s"]))
+        self.until = self.clock_s() + self.p["settle_s"]
+        yield
+        self.F = plane_force(self.pad.read())
+        mag = float(np.linalg.norm(self.F))
+        self.peak = max(self.peak, mag)
+        if mag > self.p["force_limit_px"]:
+            self.arm.stop("force limit")
+            raise VtbtError(f"shear {mag:.2f} px over the limit {self.p['force_limit_px']:g} px: stopped")
+
+    def _record(self, x: np.ndarray) -> None:
+        self.visited.append([float(v) for v in self._world(x)[[0, 2]]])
+        self.forces.append([float(v) for v in self.F])
+
+    # -- the three ways of choosing the next waypoint -------------------------------------------
+    def _walk(self) -> Iterator[None]:
+        self.origin = np.asarray(self.read("x_grasp"), float)
+        method = self.p["method"]
+        tracker = ForceTracker(self.field, self.X_d, self.F_d, affine=self.p["affine"]) if method == "tracking" else None
+        x = self.X_d[0].copy()
+        w = np.zeros(2)
+        for t in range(len(self.X_d)):
+            yield from self._go(x)
+            self._record(x)
+            if t + 1 == len(self.X_d):
+                break
+            if method == "fixed":
+                x = self.X_d[t + 1].copy()
+            elif method == "tracking":
+                x = tracker.next_waypoint(t, x, self.F)
+            else:
+                w = w + (yield from self._gradient_step(x, self.F, self.F_d[t + 1]))
+                x = self.X_d[t + 1] + w
+
+    def _gradient_step(self, x: np.ndarray, F: np.ndarray, F_goal: np.ndarray) -> Iterator[Any]:
+        """Central differences along both axes (4 probes), then the least-squares correction."""
+        h = self.p["explore_m"]
+        J = np.zeros((2, 2))
+        for k in range(2):
+            e = np.zeros(2)
+            e[k] = h
+            yield from self._go(x + e)
+            plus = self.F.copy()
+            yield from self._go(x - e)
+            J[:, k] = (plus - self.F) / (2 * h)
+        yield from self._go(x)  # back, and a fresh reading
+        step, *_ = np.linalg.lstsq(J, F_goal - self.F, rcond=None)
+        return np.clip(step, -0.02, 0.02)  # no more than 2 cm per waypoint: the estimate is local
+
+    def update(self) -> Status:
+        if self.clock_s() > self.deadline:
+            self.arm.stop("enclose timed out")
+            return self.fail(f"timed out after {self.p['timeout_s']:g} s")
+        if self.waiting is not None and not self.waiting.done:
+            return Status.RUNNING
+        if self.clock_s() < self.until:
+            return Status.RUNNING
+        self.waiting = None
+        try:
+            next(self.steps)
+        except StopIteration:
+            self._outputs()
+            return Status.SUCCESS
+        except VtbtError as e:
+            self._outputs()
+            return self.fail(str(e))
+        return Status.RUNNING
+
+    def _outputs(self) -> None:
+        self.write("trajectory", self.visited)
+        self.write("forces", self.forces)
+        self.write("peak_force_px", self.peak)
+
+    def terminate(self, new_status: Status) -> None:
+        if new_status is Status.INVALID and self.waiting is not None and not self.waiting.done:
+            self.arm.stop("halted by the tree")

@@ -1,0 +1,68 @@
+"""The demonstration (T-shirt paper, Sec. IV-A): a trajectory in the hanger plane relative to the
+grasp point, sampled every 1 cm, and the shear measured at each waypoint.
+
+Two forms on disk:
+- a *path* (YAML): ``waypoints_m: [[dx, dz], ...]`` - the polyline a person would guide the arm
+  along (the paper teaches it in admittance mode); resampled at ``step_m`` (1 cm), no forces yet.
+- a *demonstration* (``.npz`` written by ``vtbt collect tshirt-demo``): ``X_d`` (T x 2, m),
+  ``F_d`` (T x 2, px), and the command, shirt and outcome that produced them.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from vtbt.errors import VtbtError
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def resolve(path: str) -> Path:
+    """A file named relative to the working directory, else to the project root."""
+    p = Path(path)
+    for cand in (p, ROOT / p):
+        if cand.is_file():
+            return cand
+    raise VtbtError(f"file not found: {path}")
+
+
+def resample(points: np.ndarray, step_m: float = 0.01) -> np.ndarray:
+    """Points every ``step_m`` along a polyline (its ends kept)."""
+    seg = np.linalg.norm(np.diff(points, axis=0), axis=1)
+    s = np.concatenate([[0.0], np.cumsum(seg)])
+    n = max(2, int(np.ceil(s[-1] / step_m - 1e-9)) + 1)
+    t = np.linspace(0.0, s[-1], n)
+    return np.stack([np.interp(t, s, points[:, k]) for k in range(points.shape[1])], axis=1)
+
+
+def load_path(path: str) -> np.ndarray:
+    import yaml
+
+    f = resolve(path)
+    try:
+        doc = yaml.safe_load(f.read_text())
+    except yaml.YAMLError as e:
+        raise VtbtError(f"{f}: not YAML: {e}") from None
+    pts = np.asarray((doc or {}).get("waypoints_m", []), float) if isinstance(doc, dict) else np.zeros((0,))
+    if pts.ndim != 2 or pts.shape[1] != 2 or len(pts) < 2:
+        raise VtbtError(f"{f}: 'waypoints_m' must list at least two [dx, dz] points (m, relative to the grasp)")
+    step = float(doc.get("step_m", 0.01))
+    return resample(pts, step)
+
+
+def load_demo(path: str) -> tuple[np.ndarray, np.ndarray]:
+    """(X_d, F_d) from a demonstration file, or (X_d, zeros) from a path file."""
+    f = resolve(path)
+    if f.suffix in (".yaml", ".yml"):
+        X = load_path(str(f))
+        return X, np.zeros_like(X)
+    try:
+        with np.load(f, allow_pickle=False) as z:
+            X, F = np.asarray(z["X_d"], float), np.asarray(z["F_d"], float)
+    except (OSError, ValueError, KeyError) as e:
+        raise VtbtError(f"{f}: not a demonstration file (needs arrays X_d, F_d): {e}") from None
+    if X.ndim != 2 or X.shape[1] != 2 or F.shape != X.shape or len(X) < 2:
+        raise VtbtError(f"{f}: X_d and F_d must both be T x 2 with T >= 2 (got {X.shape}, {F.shape})")
+    return X, F
