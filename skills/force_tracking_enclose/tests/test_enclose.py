@@ -1,0 +1,138 @@
+"""The enclose skill in MuJoCo physics, on an elastic strip pulled by the gripper: the nominal
+trajectory is walked as given, the force limit stops it, and Algorithm 2 (a field learned on one
+strip, corrected online) tracks a demonstration's force on a stiffer strip better than the nominal
+trajectory does - the paper's Fig. 10 in miniature."""
+
+from __future__ import annotations
+
+import numpy as np
+import py_trees
+import pytest
+
+from skills.force_tracking_enclose.model import train_field
+from skills.force_tracking_enclose.train import save_field
+
+from pathlib import Path
+
+ROBOT = Path(__file__).resolve().parents[3] / "robots" / "kinova_gen3_2f140"
+UP = [0.0, 0.0, 0.0]  # tool pointing up: the fingers straddle the hanging strip
+GRASP = [0.72, 0.0, 0.482]  # 1.2 cm above the strip's bottom edge
+
+
+def strip_setup(folder: Path, young: float) -> str:
+    folder.mkdir(parents=True, exist_ok=True)
+    (folder / "scene.xml").write_text(f"""<mujoco model="strip_pull">
+  <option timestep="0.002" integrator="discrete" solver="CG" tolerance="1e-6" cone="elliptic" impratio="10"/>
+  <worldbody>
+    <geom name="floor" type="plane" size="2 2 0.05"/>
+    <site name="arm_mount" pos="0.35 -0.4 0.1"/>
+    <flexcomp name="shirt" type="grid" dim="2" count="4 9 1" spacing="0.02 0.02 0.02" pos="0.72 0 0.55"
+              euler="90 0 0" radius="0.002" mass="0.02">
+      <contact condim="4" friction="0.8 0.01 0.001" selfcollide="none" solref="0.004 1"/>
+      <elasticity young="{young:g}" poisson="0.3" thickness="1e-3" elastic2d="both" damping="0.02"/>
+      <pin id="8 17 26 35"/>
+    </flexcomp>
+  </worldbody>
+  <equality>
+    <connect name="grasp_lock" body1="kinova_gen3_2f140/left_finger" body2="shirt_0" anchor="0 0 0" active="false"/>
+  </equality>
+</mujoco>""")
+    (folder / "setup.yaml").write_text(f"""name: strip_pull
+scene: scene.xml
+control_hz: 500
+robots:
+  - {{robot: {ROBOT}, mount: arm_mount}}
+parts:
+  cloth_lock: {{type: cloth_lock, flex: shirt, pads: [kinova_gen3_2f140/left_pad, kinova_gen3_2f140/right_pad],
+               body: kinova_gen3_2f140/left_finger, equality: grasp_lock, min_force_n: 0.1, check_hz: 500,
+               release_gap_m: 0.004}}
+""")
+    return str(folder)
+
+
+def grasp_then(step: dict) -> dict:
+    """A tree: come in from below-left, pinch the strip's bottom, then ``step``."""
+    return {"tree": "strip", "blackboard": {"grasp": GRASP, "up": UP}, "root": {"sequence": [
+        {"skill": "move_to_pose", "inputs": {"position": [0.60, -0.15, 0.30], "rpy_deg": UP}},
+        {"skill": "move_to_pose", "params": {"linear": True},
+         "inputs": {"position": "{grasp}", "rpy_deg": UP, "offset": [-0.06, 0, 0]}},
+        {"skill": "move_to_pose", "params": {"linear": True, "speed_m_s": 0.05},
+         "inputs": {"position": "{grasp}", "rpy_deg": UP}},
+        {"skill": "close_gripper", "params": {"force_n": 10.0, "expect_object": False}},
+        {"skill": "cloth_held", "params": {"pads": ["left_pad", "right_pad"], "locks": ["cloth_lock"],
+                                           "hold_s": 0.2}},
+        step]}}
+
+PATH = "step_m: 0.01\nwaypoints_m: [[0, 0], [-0.05, -0.07]]\n"  # down and left: the strip stretches
+
+
+def enclose(method: str, demo: str, **params) -> dict:
+    return {"skill": "force_tracking_enclose", "params": {"method": method, "demo": demo, **params},
+            "inputs": {"x_grasp": "{grasp}"},
+            "outputs": {"trajectory": "{trajectory}", "forces": "{forces}", "peak_force_px": "{peak}"}}
+
+
+def test_fixed_walks_the_demonstration_and_feels_the_stretch(tmp_path, vtbt_harness):
+    (tmp_path / "path.yaml").write_text(PATH)
+    res = vtbt_harness.run_tree(grasp_then(enclose("fixed", str(tmp_path / "path.yaml"))),
+                                robot=strip_setup(tmp_path / "s", 2e5), max_time_s=60)
+    assert res.status == "SUCCESS", res.reason
+    traj, F = np.array(res.outputs["trajectory"]), np.array(res.outputs["forces"])
+    from skills.force_tracking_enclose.demo import load_demo
+
+    X_d, _ = load_demo(str(tmp_path / "path.yaml"))
+    assert np.abs(traj - (np.array(GRASP)[[0, 2]] + X_d)).max() < 0.003  # where it was told to go
+    mag = np.linalg.norm(F, axis=1)
+    assert mag[-1] > mag[0] + 2.0 and np.corrcoef(np.arange(len(mag)), mag)[0, 1] > 0.9  # stretch is felt
+
+
+def test_force_limit_stops_the_arm_and_fails(tmp_path, vtbt_harness):
+    (tmp_path / "path.yaml").write_text(PATH)
+    res = vtbt_harness.run_tree(grasp_then(enclose("fixed", str(tmp_path / "path.yaml"), force_limit_px=1.5)),
+                                robot=strip_setup(tmp_path / "s", 2e5), max_time_s=60)
+    assert res.status == "FAILURE" and "over the limit" in res.reason, res.reason
+
+
+@pytest.fixture(scope="module")
+def learned(tmp_path_factory):
+    """On the 'trained' strip: dataset D on a 1 cm grid, N_o, and the demonstration's force."""
+    from vtbt.testing import Harness
+
+    d = tmp_path_factory.mktemp("trained")
+    (d / "path.yaml").write_text(PATH)
+    h = Harness()
+    scan = {"skill": "tactile_field_scan", "params": {"step_m": 0.01, "left_m": 0.06, "below_m": 0.08,
+                                                      "top_z_m": GRASP[2], "settle_s": 0.05},
+            "inputs": {"x_grasp": "{grasp}"}, "outputs": {"X": "{X}", "F": "{F}"}}
+    py_trees.blackboard.Blackboard.clear()
+    res = h.run_tree(grasp_then(scan), robot=strip_setup(d / "s", 2e5), max_time_s=120)
+    assert res.status == "SUCCESS", res.reason
+    X, F = np.array(res.outputs["X"]), np.array(res.outputs["F"])
+    field, report = train_field(X, F, epochs=600, seed=0)
+    save_field(field, str(d / "field.pt"), {"test": True})
+    py_trees.blackboard.Blackboard.clear()
+    res = h.run_tree(grasp_then(enclose("fixed", str(d / "path.yaml"))), robot=strip_setup(d / "s", 2e5), max_time_s=60)
+    assert res.status == "SUCCESS", res.reason
+    from skills.force_tracking_enclose.demo import load_demo
+
+    X_d, _ = load_demo(str(d / "path.yaml"))
+    np.savez(d / "demo.npz", X_d=X_d, F_d=np.array(res.outputs["forces"]))
+    py_trees.blackboard.Blackboard.clear()
+    return d, len(X), report
+
+
+def test_tracking_follows_the_demonstration_force_on_a_stiffer_strip(learned, tmp_path, vtbt_harness):
+    d, n_points, report = learned
+    assert n_points >= 40 and report.train_rmse_n < 0.5  # the grid was swept and N_o fits it
+    demo = np.load(d / "demo.npz")["F_d"]
+    stiff = strip_setup(tmp_path / "stiff", 5e5)
+    errs = {}
+    for method in ("fixed", "tracking"):
+        py_trees.blackboard.Blackboard.clear()
+        res = vtbt_harness.run_tree(grasp_then(enclose(method, str(d / "demo.npz"), field=str(d / "field.pt"))),
+                                    robot=stiff, max_time_s=60)
+        assert res.status == "SUCCESS", (method, res.reason)
+        F = np.array(res.outputs["forces"])
+        errs[method] = float(np.linalg.norm(F - demo, axis=1)[6:].mean())  # after Eq. 3's first 6 points
+    print("force-tracking error vs the demonstration (px):", errs, "D points:", n_points)
+    assert errs["tracking"] < 0.7 * errs["fixed"], errs  # measured here: 0.34 vs 0.68 px
