@@ -63,6 +63,7 @@ class ForceTrackingEnclose(Skill):
         "settle_s": Param("float", 0.15, "wait at each waypoint before reading the pad", range=(0.0, None)),
         "force_limit_px": Param("float", 10.0, "abort above this mean marker displacement", range=(0.0, None)),
         "explore_m": Param("float", 0.01, "gradient: exploration step", range=(1e-4, 0.1)),
+        "damping_px_per_m": Param("float", 50.0, "gradient: damping of the least-squares step", range=(0.0, None)),
         "timeout_s": Param("float", 120.0, "FAILURE if the motion takes longer", range=(0.0, None)),
     }
     inputs = {
@@ -143,11 +144,13 @@ class ForceTrackingEnclose(Skill):
             elif method == "tracking":
                 x = tracker.next_waypoint(t, x, self.F)
             else:
-                w = w + (yield from self._gradient_step(x, self.F, self.F_d[t + 1]))
+                target = yield from self._gradient_step(x, self.F, self.F_d[t + 1])
+                w = w + np.clip(target - self.X_d[t + 1] - w, -0.02, 0.02)  # no more than 2 cm a step
                 x = self.X_d[t + 1] + w
 
     def _gradient_step(self, x: np.ndarray, F: np.ndarray, F_goal: np.ndarray) -> Iterator[Any]:
-        """Central differences along both axes (4 probes), then the least-squares correction."""
+        """Central differences along both axes (4 probes); the point where the local linear model
+        F(x) ~ F + J (x' - x) gives the next desired force (least squares)."""
         h = self.p["explore_m"]
         J = np.zeros((2, 2))
         for k in range(2):
@@ -158,8 +161,10 @@ class ForceTrackingEnclose(Skill):
             yield from self._go(x - e)
             J[:, k] = (plus - self.F) / (2 * h)
         yield from self._go(x)  # back, and a fresh reading
-        step, *_ = np.linalg.lstsq(J, F_goal - self.F, rcond=None)
-        return np.clip(step, -0.02, 0.02)  # no more than 2 cm per waypoint: the estimate is local
+        # damped least squares: a direction the pad barely feels gets no wild step
+        lam = (self.p["damping_px_per_m"]) ** 2
+        step = J.T @ np.linalg.solve(J @ J.T + lam * np.eye(2), F_goal - self.F)
+        return x + step
 
     def update(self) -> Status:
         if self.clock_s() > self.deadline:

@@ -136,3 +136,20 @@ def test_tracking_follows_the_demonstration_force_on_a_stiffer_strip(learned, tm
         errs[method] = float(np.linalg.norm(F - demo, axis=1)[6:].mean())  # after Eq. 3's first 6 points
     print("force-tracking error vs the demonstration (px):", errs, "D points:", n_points)
     assert errs["tracking"] < 0.7 * errs["fixed"], errs  # measured here: 0.34 vs 0.68 px
+
+
+def test_gradient_baseline_corrects_by_local_exploration(learned, tmp_path, vtbt_harness):
+    """The paper's Sec. IV-C baseline: four exploratory moves per waypoint, then a local correction.
+    It needs no dataset; it tracks the demonstration force better than the nominal path does."""
+    d, _, _ = learned
+    demo = np.load(d / "demo.npz")["F_d"]
+    stiff = strip_setup(tmp_path / "stiff", 5e5)
+    res = vtbt_harness.run_tree(grasp_then(enclose("gradient", str(d / "demo.npz"))), robot=stiff, max_time_s=120)
+    assert res.status == "SUCCESS", res.reason
+    F = np.array(res.outputs["forces"])
+    py_trees.blackboard.Blackboard.clear()
+    fixed = vtbt_harness.run_tree(grasp_then(enclose("fixed", str(d / "demo.npz"))), robot=stiff, max_time_s=60)
+    F0 = np.array(fixed.outputs["forces"])
+    err, err0 = (float(np.linalg.norm(x - demo, axis=1)[6:].mean()) for x in (F, F0))
+    print("gradient vs fixed force-tracking error (px):", err, err0)
+    assert err < err0, (err, err0)

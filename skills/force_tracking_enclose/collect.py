@@ -1,0 +1,138 @@
+"""``vtbt collect tshirt-demo`` and ``vtbt collect tshirt-field``: the demonstration and the
+dataset D of the T-shirt paper (Sec. IV-A), made on the trained (medium) shirt.
+
+Both run a behaviour tree on the hanging station: find the edge by touch (Algorithm 1), grasp,
+then walk the taught path (demo) or sweep the 1 cm grid (D). The demonstration is kept only if,
+after release, the shirt hangs on both hanger arms - the paper replays its taught trajectory "to
+ensure it is desirable" too. Outputs are ``.npz`` files written atomically, with the command line,
+the setup and the seed inside.
+"""
+
+from __future__ import annotations
+
+import argparse
+import io
+import json
+import os
+import shlex
+import sys
+import tempfile
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from vtbt.commands import register_command
+from vtbt.errors import VtbtError
+
+STATION = "robots/tshirt_hanging/setup.yaml"
+UP = [0.0, 0.0, 0.0]
+
+
+def _grasp_steps(search_z: float, x_left: float, x_right: float) -> list[dict[str, Any]]:
+    return [
+        {"skill": "open_gripper", "name": "open"},
+        {"skill": "tactile_binary_search_grasp", "name": "find_edge",
+         "params": {"close_width_m": 0.0008, "force_n": 10.0},
+         "inputs": {"x_left": [x_left, 0.0, search_z], "x_right": [x_right, 0.0, search_z], "rpy_deg": UP},
+         "outputs": {"x_grasp": "{x_grasp}"}},
+        {"skill": "move_to_pose", "name": "to_grasp", "params": {"linear": True, "speed_m_s": 0.05},
+         "inputs": {"position": "{x_grasp}", "rpy_deg": UP}},
+        {"skill": "close_gripper", "name": "grasp", "params": {"force_n": 10.0, "expect_object": False}},
+        {"skill": "cloth_held", "name": "grasp_felt",
+         "params": {"pads": ["left_pad", "right_pad"], "locks": ["cloth_lock"], "hold_s": 0.3, "timeout_s": 2.0}},
+    ]
+
+
+def _run(doc: dict[str, Any], robot: str, seed: int, max_time_s: float) -> Any:
+    from vtbt.backends.base import make_backend
+    from vtbt.bt.loader import load_tree
+    from vtbt.runtime.runner import run
+
+    with tempfile.TemporaryDirectory(prefix="vtbt-collect-") as d:
+        import yaml
+
+        path = os.path.join(d, "collect.yaml")
+        Path(path).write_text(yaml.safe_dump(doc, sort_keys=False))
+        tree = load_tree(path)
+        backend = make_backend("mujoco", robot=robot)
+        return run(tree, backend, seed=seed, max_time_s=max_time_s)
+
+
+def _save(out: str, arrays: dict[str, np.ndarray], meta: dict[str, Any]) -> None:
+    p = Path(out)
+    p.parent.mkdir(parents=True, exist_ok=True)
+    buf = io.BytesIO()
+    np.savez(buf, **arrays, meta=np.array(json.dumps(meta)))
+    fd, tmp = tempfile.mkstemp(dir=p.parent, prefix=p.name + ".")
+    with os.fdopen(fd, "wb") as f:
+        f.write(buf.getvalue())
+    os.chmod(tmp, 0o644)
+    os.replace(tmp, p)  # never a half-written dataset
+
+
+def _common(ap: argparse.ArgumentParser) -> None:
+    ap.add_argument("--robot", default=STATION, help="the hanging station setup (default: the medium shirt)")
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--search-z", type=float, default=0.45, help="height of the grasp search line (m)")
+    ap.add_argument("--x-left", type=float, default=0.62, help="Algorithm 1's x_left (no shirt)")
+    ap.add_argument("--x-right", type=float, default=0.80, help="Algorithm 1's x_right (shirt)")
+
+
+@register_command("collect", "tshirt-demo", "the demonstration: walk a taught path on the trained shirt, keep it if it hangs the shirt")
+def collect_demo(argv: list[str]) -> int:
+    from .demo import load_path
+
+    ap = argparse.ArgumentParser(prog="vtbt collect tshirt-demo")
+    _common(ap)
+    ap.add_argument("--path", default="robots/tshirt_hanging/demo_path.yaml", help="the taught path (YAML)")
+    ap.add_argument("--out", default="skills/force_tracking_enclose/data/demo_medium.npz")
+    ns = ap.parse_args(argv)
+    X_d = load_path(ns.path)
+    steps = _grasp_steps(ns.search_z, ns.x_left, ns.x_right) + [
+        {"skill": "force_tracking_enclose", "name": "walk_taught_path",
+         "params": {"method": "fixed", "demo": ns.path, "force_limit_px": 14.0},
+         "inputs": {"x_grasp": "{x_grasp}"}, "outputs": {"forces": "{forces}", "trajectory": "{trajectory}"}},
+        {"skill": "open_gripper", "name": "release"},
+        {"skill": "wait", "name": "settle", "params": {"duration_s": 3.0}},
+        {"skill": "verify_hanging", "name": "hangs"},
+    ]
+    r = _run({"tree": "collect_tshirt_demo", "root": {"sequence": steps}}, ns.robot, ns.seed, 240.0)
+    bb = {k.split("/")[-1]: v for k, v in r.blackboard.items()}
+    if r.status != "SUCCESS":
+        print(f"vtbt collect tshirt-demo: the taught path did not hang the shirt ({r.failed_node}: {r.reason}); "
+              "nothing written", file=sys.stderr)
+        return 1
+    F_d = np.asarray(bb["forces"], float)
+    meta = {"command": "vtbt collect tshirt-demo " + shlex.join(argv), "robot": ns.robot, "seed": ns.seed,
+            "x_grasp": list(map(float, bb["x_grasp"])), "sim_s": r.sim_s}
+    _save(ns.out, {"X_d": X_d, "F_d": F_d}, meta)
+    print(f"{ns.out}: {len(X_d)} waypoints, peak shear {np.linalg.norm(F_d, axis=1).max():.2f} px, shirt hung")
+    return 0
+
+
+@register_command("collect", "tshirt-field", "dataset D: shear on a 1 cm grid left of the grasp, on the trained shirt")
+def collect_field(argv: list[str]) -> int:
+    ap = argparse.ArgumentParser(prog="vtbt collect tshirt-field")
+    _common(ap)
+    ap.add_argument("--step", type=float, default=0.01, help="grid spacing (m; the paper: 1 cm)")
+    ap.add_argument("--left", type=float, default=0.40, help="how far left the grid may reach (m)")
+    ap.add_argument("--top-z", type=float, default=0.64, help="upper boundary: the hanger's bottom (m)")
+    ap.add_argument("--out", default="skills/force_tracking_enclose/data/field_medium_D.npz")
+    ns = ap.parse_args(argv)
+    steps = _grasp_steps(ns.search_z, ns.x_left, ns.x_right) + [
+        {"skill": "tactile_field_scan", "name": "sweep_grid",
+         "params": {"step_m": ns.step, "left_m": ns.left, "below_m": 0.02, "top_z_m": ns.top_z},
+         "inputs": {"x_grasp": "{x_grasp}"}, "outputs": {"X": "{X}", "F": "{F}"}},
+        {"skill": "open_gripper", "name": "release"},
+    ]
+    r = _run({"tree": "collect_tshirt_field", "root": {"sequence": steps}}, ns.robot, ns.seed, 3600.0)
+    if r.status != "SUCCESS":
+        raise VtbtError(f"the sweep did not finish ({r.failed_node}: {r.reason}); nothing written")
+    bb = {k.split("/")[-1]: v for k, v in r.blackboard.items()}
+    X, F = np.asarray(bb["X"], float), np.asarray(bb["F"], float)
+    meta = {"command": "vtbt collect tshirt-field " + shlex.join(argv), "robot": ns.robot, "seed": ns.seed,
+            "x_grasp": list(map(float, bb["x_grasp"])), "sim_s": r.sim_s}
+    _save(ns.out, {"X": X, "F": F}, meta)
+    print(f"{ns.out}: {len(X)} grid points, shear up to {np.linalg.norm(F, axis=1).max():.2f} px")
+    return 0
