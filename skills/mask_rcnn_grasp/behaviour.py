@@ -8,9 +8,11 @@
    from above.
 3. *Grasp*, one hand after the other: open, joint motion (IK) to a pre-grasp ``pre_grasp_m`` back
    along the approach, straight-line approach to the point, close with ``force_n``, then *confirm
-   by touch*: both pads of that gripper must report contact (tactile frames) within
-   ``confirm_s``; the cloth grasp itself is what the robot's grasp lock does when both pads pinch
-   (MuJoCo: ``cloth_lock`` parts, see vtbt/backends/mujoco/scene_parts.py).
+   by touch*: both pads of that gripper must press with ``min_pinch_n`` within ``confirm_s``
+   (tactile frames) and, where the robot has a ``PREFIX_cloth_lock`` part (the simulator's pinch
+   lock, vtbt/backends/mujoco/scene_parts.py), it must report the cloth held - pads squeezed
+   against each other beside the cloth feel force too. Not confirmed: reopen, back off, go 1.5 cm
+   deeper, ``retries`` times.
 
 SUCCESS when both hands hold (or, with ``execute: false``, once the grasps are planned - the mode a
 recording replays in); FAILURE with the reason: no collar/edge segmented, no IK, a motion guard,
@@ -28,9 +30,9 @@ from vtbt.bt.ports import Param, Port
 from vtbt.bt.registry import register_skill
 from vtbt.bt.skill import Skill
 from vtbt.errors import VtbtError
-from vtbt.robot.interfaces import Arm, Camera, Gripper, TactileSensor
+from vtbt.robot.interfaces import Arm, Camera, ClothLock, Gripper, TactileSensor
 
-from .geometry import backproject, collar_grasp_point, edge_grasp_point
+from .geometry import backproject, collar_grasp_point, edge_grasp_point, local_normal
 
 _MODELS: dict[str, Any] = {}  # weights path -> loaded model (load once per process)
 
@@ -58,11 +60,13 @@ def collar_pose(p: np.ndarray, away: float = 0.0, tilt_deg: float = 0.0) -> np.n
     return X
 
 
-def edge_pose(p: np.ndarray, direction: float) -> np.ndarray:
-    """Tool pointing along ``direction`` * world y (into the edge from outside), fingers along x."""
+def edge_pose(p: np.ndarray, approach: np.ndarray, normal: np.ndarray) -> np.ndarray:
+    """Tool z along the horizontal ``approach`` (into the edge, from outside the gown), fingers
+    opening along the cloth's horizontal ``normal`` (so they straddle it)."""
+    z = approach / np.linalg.norm(approach)
+    y = normal - (normal @ z) * z
+    y /= np.linalg.norm(y)
     X = np.eye(4)
-    z = np.array([0.0, direction, 0.0])
-    y = np.array([1.0, 0.0, 0.0])
     X[:3, :3] = np.stack([np.cross(y, z), y, z], axis=1)
     X[:3, 3] = p
     return X
@@ -80,7 +84,7 @@ class MaskRcnnGrasp(Skill):
         "arms": Param("list", ["left", "right"], "prefixes of the two arms (parts PREFIX_arm, _gripper, _left_pad, ...)"),
         "execute": Param("bool", True, "false: plan the grasps only (perception; e.g. on a replayed recording)"),
         "pre_grasp_m": Param("float", 0.08, "approach distance", range=(0.02, 0.3)),
-        "collar_depth_m": Param("float", 0.0, "how far below the collar grasp point the tool centre goes", range=(-0.03, 0.03)),
+        "collar_depth_m": Param("float", 0.01, "how far below the collar grasp point the tool centre goes", range=(-0.03, 0.05)),
         "collar_tilt_deg": Param("float", 30.0, "collar approach tilted from vertical, in the cloth plane", range=(0.0, 60.0)),
         "edge_depth_m": Param("float", 0.012, "how far past the edge grasp point the tool centre goes", range=(-0.02, 0.05)),
         "edge_drop_m": Param("float", 0.07, "edge grasp this far below the collar grasp", range=(0.02, 0.3)),
@@ -120,7 +124,11 @@ class MaskRcnnGrasp(Skill):
                 "arm": robot.part(f"{a}_arm", Arm) if self.p["execute"] else None,
                 "gripper": robot.part(f"{a}_gripper", Gripper) if self.p["execute"] else None,
                 "pads": [robot.part(f"{a}_{s}_pad", TactileSensor) for s in ("left", "right")] if self.p["execute"] else [],
+                "lock": None,
             }
+            lock = robot.parts.get(f"{a}_cloth_lock")
+            if self.p["execute"] and isinstance(lock, ClothLock):
+                self.hands[a]["lock"] = lock
         from .model import DEFAULT_WEIGHTS
 
         self.weights = self.p["weights"] or str(DEFAULT_WEIGHTS)
@@ -142,7 +150,8 @@ class MaskRcnnGrasp(Skill):
         edges_W = [backproject(m, f.depth_m, f.K, f.X_WC) for m in edges]
         p1 = collar_grasp_point(backproject(cm, f.depth_m, f.K, f.X_WC), edges_W)
         if p1 is None:
-            raise VtbtError("collar mask has too few points with depth")
+            raise VtbtError(f"no collar grasp point on the segmented collar ({int(cm.sum())} px, "
+                            f"{len(edges_W)} edge(s) segmented)")
         p2 = edge_grasp_point(edges_W, p1, self.p["edge_drop_m"])
         if p2 is None:
             raise VtbtError(f"no edge segmented next to the collar grasp point {np.round(p1, 3).tolist()}")
@@ -154,7 +163,15 @@ class MaskRcnnGrasp(Skill):
         first = [a for a in arms if a != second][0]
         away = -1.0 if y_of[first] > p1[1] else 1.0
         X1 = collar_pose(p1 + np.array([0, 0, -self.p["collar_depth_m"]]), away, self.p["collar_tilt_deg"])
-        X2 = edge_pose(p2 + np.array([0, -side * self.p["edge_depth_m"], 0]), -side)
+        # the edge's cloth may hang twisted: straddle its local normal, come in along the cloth
+        near = min(edges_W, key=lambda P: np.min(np.linalg.norm(P - p1, axis=1)) if len(P) else np.inf)
+        n = local_normal(near, p2)
+        if n is None:
+            n = np.array([1.0, 0.0, 0.0])
+        a = np.array([-n[1], n[0], 0.0])
+        if a @ (p1 - p2) < 0:  # into the gown: toward the collar grasp's side
+            a = -a
+        X2 = edge_pose(p2 + self.p["edge_depth_m"] * a, a, n)
         return {"p1": p1, "p2": p2, "X1": X1, "X2": X2, "first": first, "second": second, "mask": cm}
 
     def _arm_y(self, prefix: str) -> float:
@@ -238,14 +255,19 @@ class MaskRcnnGrasp(Skill):
                 if kind == "confirm":
                     hand, X, pre, retries = arg
                     frames = [p.read() for p in self.hands[hand]["pads"]]
-                    if all(fr.contact and fr.normal_force_n >= self.p["min_pinch_n"] for fr in frames):
+                    # pads pressing each other feel force too: where the robot reports a cloth hold
+                    # (the simulator's pinch lock), that must agree
+                    lock = self.hands[hand]["lock"]
+                    held = lock is None or lock.state().locked
+                    if held and all(fr.contact and fr.normal_force_n >= self.p["min_pinch_n"] for fr in frames):
                         self.current = None
                         continue
                     if self.clock_s() <= self.wait_until:
                         return Status.RUNNING
                     forces = ", ".join(f"{fr.normal_force_n:.2f}" for fr in frames)
                     if retries <= 0:
-                        return self.fail(f"{hand} gripper closed but its pads do not pinch cloth (normal forces {forces} N)")
+                        what = "its pads do not pinch cloth" if held else "no cloth between its pads"
+                        return self.fail(f"{hand} gripper: {what} (pad normal forces {forces} N)")
                     deeper = X.copy()
                     deeper[:3, 3] += 0.015 * X[:3, 2]  # further along the approach
                     self.steps[:0] = [("open", hand), ("linear", (hand, pre)), ("linear", (hand, deeper)), ("close", hand),

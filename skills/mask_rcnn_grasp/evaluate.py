@@ -37,7 +37,7 @@ def evaluate(model: Any, data: Any, progress: bool = False) -> dict[str, Any]:
 
     dets: dict[int, list] = {1: [], 2: []}
     gts: dict[int, dict[int, list]] = {1: {}, 2: {}}
-    errors, misses, times = [], 0, []
+    errors, misses, no_point, times = [], 0, 0, []
     it = range(len(data))
     if progress:
         from tqdm import tqdm
@@ -64,7 +64,7 @@ def evaluate(model: Any, data: Any, progress: bool = False) -> dict[str, Any]:
                  if lab == 2 and s >= 0.5]
         g = collar_grasp_point(backproject(m, depth, K, X_WC), edges)
         if g is None:
-            misses += 1
+            no_point += 1
             continue
         errors.append(float(np.linalg.norm(g - np.array(ex["collar_grasp_W"]))))
     err_cm = np.array(errors) * 100
@@ -74,7 +74,8 @@ def evaluate(model: Any, data: Any, progress: bool = False) -> dict[str, Any]:
         "edge_ap50": round(coco.ap50(dets[2], gts[2]), 4),
         "median_grasp_error_cm": round(float(np.median(err_cm)), 3) if len(err_cm) else None,
         "p90_grasp_error_cm": round(float(np.percentile(err_cm, 90)), 3) if len(err_cm) else None,
-        "grasp_misses": misses,
+        "no_collar_detected": misses,
+        "no_grasp_point": no_point,
         "s_per_image": round(float(np.mean(times)), 4),
         "s_per_image_median": round(float(np.median(times)), 4),
     }
@@ -94,7 +95,8 @@ def report(m: dict[str, Any]) -> str:
         f"collar mask AP50   {m['collar_ap50']:.3f}   (target >= 0.8: {mark[ok['collar_ap50']]})",
         f"edge mask AP50     {m['edge_ap50']:.3f}",
         f"grasp-point error  median {m['median_grasp_error_cm']} cm, p90 {m['p90_grasp_error_cm']} cm, "
-        f"{m['grasp_misses']} images without a collar   (target median <= 2 cm: {mark[ok['median_grasp_error_cm']]})",
+        f"no collar detected in {m['no_collar_detected']}, no grasp point from the masks in {m['no_grasp_point']} "
+        f"(target median <= 2 cm: {mark[ok['median_grasp_error_cm']]})",
         f"inference          {m['s_per_image']:.3f} s/image mean, {m['s_per_image_median']:.3f} median "
         f"(target <= 0.3 s: {mark[ok['s_per_image']]})",
     ])

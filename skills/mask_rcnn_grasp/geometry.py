@@ -8,7 +8,7 @@ hanging point*; the second hand grasps the segmented edge *next to the first han
   is the part at clip height - points within ``band_m`` of the highest collar point (the free rest
   of the collar droops below it). Its clipped end is the end where the edge that reaches highest
   meets it (the edge under the end clip hangs from the rail; the free end's edge hangs lower). The
-  grasp point is the median of the stretch's points ``inboard_m`` in from that end - near the
+  grasp point is the median of the collar's points ``inboard_m`` in from that end - near the
   hanging point, with room for the second hand on the edge below it - at ``below_top_m`` under the
   collar's top edge there (a 1.9 cm pad centred there lies wholly on the collar).
 - ``edge_grasp_point``: back-project each edge mask; keep the edge instance whose points come
@@ -71,8 +71,8 @@ def collar_grasp_point(points_W: np.ndarray, edges_W: list[np.ndarray] | None = 
     toward = 1.0 if abs(best[1] - y_lo) < abs(best[1] - y_hi) else -1.0  # +1: clipped end at y_lo
     y_end = y_lo if toward > 0 else y_hi
     target = y_end + toward * inboard_m
-    for half in (0.012, 0.025):
-        sel = band[np.abs(band[:, 1] - target) < half]
+    for half in (0.012, 0.025):  # the collar there (between the clips it may sag below the band)
+        sel = points_W[np.abs(points_W[:, 1] - target) < half]
         if len(sel) >= 5:
             return at(sel)
     return None
@@ -94,3 +94,19 @@ def edge_grasp_point(edges_W: list[np.ndarray], first_W: np.ndarray, drop_m: flo
     if len(sel) < 5:
         return None
     return np.median(sel, axis=0)
+
+
+def local_normal(points_W: np.ndarray, at_W: np.ndarray, radius_m: float = 0.05) -> np.ndarray | None:
+    """Horizontal unit normal (x >= 0) of the cloth near ``at_W``: the least-variance direction
+    of the points within ``radius_m``, with its vertical part dropped (a hanging cloth)."""
+    near = points_W[np.linalg.norm(points_W - at_W, axis=1) < radius_m]
+    if len(near) < 10:
+        return None
+    c = near - near.mean(axis=0)
+    _, _, vt = np.linalg.svd(c, full_matrices=False)
+    n = vt[-1].copy()
+    n[2] = 0.0
+    if np.linalg.norm(n) < 0.3:  # the cloth there is nearly horizontal: no side grasp from it
+        return None
+    n /= np.linalg.norm(n)
+    return n if n[0] >= 0 else -n

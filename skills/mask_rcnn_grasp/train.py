@@ -62,11 +62,12 @@ def main(argv: list[str]) -> int:
     ap.add_argument("--limit", type=int, default=None, help="first N images only")
     ap.add_argument("--save-every", type=int, default=100)
     ap.add_argument("--eval", default=None, metavar="DIR", help="held-out dataset: metrics into the model card")
+    ap.add_argument("--init", default=None, metavar="W.pt", help="continue from a checkpoint (its card is kept in this one)")
     ns = ap.parse_args(argv)
     import torch
     from tqdm import tqdm
 
-    from .model import Dataset, build_model, train
+    from .model import Dataset, build_model, load_model, train
 
     if ns.batch < 1:
         raise VtbtError("--batch must be >= 1")
@@ -76,7 +77,7 @@ def main(argv: list[str]) -> int:
         raise VtbtError(f"{ns.data}: need at least 2 images, found {len(data)}")
     iters = ns.iters if ns.iters is not None else max(1, round(ns.epochs * len(data) / ns.batch))
     torch.manual_seed(ns.seed)
-    model = build_model()
+    model = build_model() if ns.init is None else load_model(ns.init)
     out = Path(ns.out)
     card = {
         "model": "Mask R-CNN, MobileNetV3-Large + 96-ch FPN (strides 8-32), GroupNorm, from scratch (weights=None)",
@@ -88,6 +89,10 @@ def main(argv: list[str]) -> int:
         "seed": ns.seed, "iters": iters, "batch": ns.batch, "lr": ns.lr, "threads": ns.threads,
         "dtype": "fp16 state dict (cast to fp32 on load)",
     }
+    if ns.init is not None:
+        init_card = Path(ns.init).with_suffix(".json")
+        card["init"] = {"path": str(ns.init), "sha256": hashlib.sha256(Path(ns.init).read_bytes()).hexdigest(),
+                        "card": json.loads(init_card.read_text()) if init_card.is_file() else None}
     t0 = time.monotonic()
     history: list[dict] = []
 

@@ -73,3 +73,23 @@ def test_backproject_inverts_project_and_grasp_rules():
     assert abs(g_other[1] - (0.125 - 0.065)) < 0.015
     e = edge_grasp_point([free, edge], g, drop_m=0.07)
     assert abs(e[1] + 0.12) < 1e-9 and g[2] - 0.12 <= e[2] <= g[2] - 0.07
+
+
+def test_edge_pose_straddles_a_twisted_cloth():
+    from skills.mask_rcnn_grasp.behaviour import collar_pose, edge_pose
+    from skills.mask_rcnn_grasp.geometry import local_normal
+
+    rng = np.random.default_rng(0)
+    th = np.radians(30)  # cloth plane turned 30 deg about z from the y-z plane
+    n_true = np.array([np.cos(th), np.sin(th), 0.0])
+    t = np.array([-np.sin(th), np.cos(th), 0.0])
+    P = np.array([0.4, 0.0, 1.0]) + rng.uniform(-0.04, 0.04, (300, 1)) * t + rng.uniform(-0.04, 0.04, (300, 1)) * [0, 0, 1]
+    n = local_normal(P, np.array([0.4, 0.0, 1.0]))
+    assert abs(abs(n @ n_true) - 1) < 1e-6 and n[0] > 0
+    X = edge_pose(np.zeros(3), np.array([-n[1], n[0], 0.0]), n)
+    R = X[:3, :3]
+    assert np.allclose(R.T @ R, np.eye(3)) and np.isclose(np.linalg.det(R), 1.0)
+    assert np.allclose(R[:, 1], n) and abs(R[:, 2] @ n) < 1e-9  # fingers across the cloth, approach along it
+    X1 = collar_pose(np.zeros(3), -1.0, 30.0)
+    assert np.allclose(X1[:3, 1], [1, 0, 0]) and np.isclose(np.linalg.det(X1[:3, :3]), 1.0)
+    assert X1[2, 2] < -0.8 and X1[1, 2] < 0  # down, tilted toward -y
