@@ -14,9 +14,9 @@ parts:
   front: {type: camera, camera: front, width: 320, height: 240, rate_hz: 15}
   rail: {type: latch, equalities: [hook_0, hook_1, hook_2, hook_3, hook_4, hook_5, hook_6, hook_7, hook_8, hook_9, hook_10, hook_11, hook_12, hook_13, hook_14, hook_15, hook_16, hook_17, hook_18, hook_19]}
   left_cloth_lock: {type: cloth_lock, flex: gown, pads: [left_left_pad, left_right_pad], body: left_left_finger,
-                    equality: left_grasp_lock, min_force_n: 1.0}
+                    equality: left_grasp_lock, min_force_n: 1.0, release_gap_m: 0.01}
   right_cloth_lock: {type: cloth_lock, flex: gown, pads: [right_left_pad, right_right_pad], body: right_left_finger,
-                     equality: right_grasp_lock, min_force_n: 1.0}
+                     equality: right_grasp_lock, min_force_n: 1.0, release_gap_m: 0.01}
   episode: {type: episode}
   truth:
     type: truth
