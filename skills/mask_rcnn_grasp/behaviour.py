@@ -81,6 +81,8 @@ class MaskRcnnGrasp(Skill):
         "camera": Param("str", "front", "RGB-D camera part"),
         "weights": Param("str", "", "Mask R-CNN checkpoint ('' = the shipped skills/mask_rcnn_grasp/weights)"),
         "score_thresh": Param("float", 0.5, "detections below this score are ignored", range=(0.0, 1.0)),
+        "edge_score_thresh": Param("float", 0.3, "edge detections below this are ignored (they are searched for "
+                                   "only next to the collar grasp point)", range=(0.0, 1.0)),
         "arms": Param("list", ["left", "right"], "prefixes of the two arms (parts PREFIX_arm, _gripper, _left_pad, ...)"),
         "execute": Param("bool", True, "false: plan the grasps only (perception; e.g. on a replayed recording)"),
         "pre_grasp_m": Param("float", 0.08, "approach distance", range=(0.02, 0.3)),
@@ -141,9 +143,12 @@ class MaskRcnnGrasp(Skill):
         f = self.camera.capture(depth=True)
         if f.depth_m is None:
             raise VtbtError("camera gave no depth")
-        det = predict(_model(self.weights), f.rgb, self.p["score_thresh"])
-        collar = [(s, m) for lab, s, m in zip(det["labels"], det["scores"], det["masks"]) if lab == 1]
-        edges = [m for lab, m in zip(det["labels"], det["masks"]) if lab == 2]
+        det = predict(_model(self.weights), f.rgb, min(self.p["score_thresh"], self.p["edge_score_thresh"]))
+        collar = [(s, m) for lab, s, m in zip(det["labels"], det["scores"], det["masks"])
+                  if lab == 1 and s >= self.p["score_thresh"]]
+        # an edge is only looked for next to the collar grasp point: a weaker detection will do there
+        edges = [m for lab, s, m in zip(det["labels"], det["scores"], det["masks"])
+                 if lab == 2 and s >= self.p["edge_score_thresh"]]
         if not collar:
             raise VtbtError("no collar segmented")
         _, cm = max(collar, key=lambda t: t[0])
