@@ -38,7 +38,7 @@ def test_the_neckline_is_a_closed_boundary_loop_and_the_seams_are_closed():
     # every other boundary edge is the hem (bottom row): sides and shoulders are sewn
     bottom = {mesh.vertex(c, shirt.rows - 1, layer) for c in range(shirt.columns) for layer in "fb"}
     assert all(a in bottom and b in bottom for a, b in boundary - edges)
-    assert len(loop) == 2 * (shirt.neck[1] - shirt.neck[0])
+    assert len(loop) == 2 * (shirt.neck[1] - shirt.neck[0]) + 2 * shirt.front_scoop  # the front edge dips
 
 
 def test_enclosure_check_tells_inside_from_outside():

@@ -73,7 +73,8 @@ class MujocoLatch:
 
 class MujocoClothLock:
     """Settings: ``flex``, ``pads`` (two geom names), ``body`` (the finger body that holds),
-    ``equality`` (a connect equality with that body as body1), ``min_force_n`` (1.0),
+    ``equality`` (a connect equality with that body as body1, or a list of them: the vertices within
+    ``radius_m`` (0.015) of the pinch, nearest first, one each), ``min_force_n`` (1.0),
     ``check_hz`` (100): how often the pads' contacts are examined, ``release_gap_m`` (unset): if
     given, a held lock lets go only once the pads are this much further apart than when it engaged
     (the gripper opened), so a cloth whose contacts flicker under load is not dropped."""
@@ -85,7 +86,7 @@ class MujocoClothLock:
             flex = settings["flex"]
             pads = list(settings["pads"])
             body = settings["body"]
-            eq = settings["equality"]
+            eqs = settings["equality"]
         except KeyError as e:
             raise VtbtError(f"cloth_lock part '{name}' needs '{e.args[0]}:'") from None
         if len(pads) != 2:
@@ -93,9 +94,14 @@ class MujocoClothLock:
         self.flex = _id(m, mujoco.mjtObj.mjOBJ_FLEX, flex, "flex", name)
         self.pads = [_id(m, mujoco.mjtObj.mjOBJ_GEOM, p, "geom", name) for p in pads]
         self.body = _id(m, mujoco.mjtObj.mjOBJ_BODY, body, "body", name)
-        self.eq = _id(m, mujoco.mjtObj.mjOBJ_EQUALITY, eq, "equality", name)
-        if m.eq_type[self.eq] != mujoco.mjtEq.mjEQ_CONNECT or m.eq_obj1id[self.eq] != self.body:
-            raise VtbtError(f"cloth_lock part '{name}': equality '{eq}' must be a connect with body1 '{body}'")
+        self.eqs = []
+        for eq in [eqs] if isinstance(eqs, str) else list(eqs):
+            e = _id(m, mujoco.mjtObj.mjOBJ_EQUALITY, eq, "equality", name)
+            if m.eq_type[e] != mujoco.mjtEq.mjEQ_CONNECT or m.eq_obj1id[e] != self.body:
+                raise VtbtError(f"cloth_lock part '{name}': equality '{eq}' must be a connect with body1 '{body}'")
+            self.eqs.append(e)
+        self.eq = self.eqs[0]
+        self.radius_m = float(settings.get("radius_m", 0.015))
         self.min_force_n = float(settings.get("min_force_n", 1.0))
         gap = settings.get("release_gap_m")
         self.release_gap_m = None if gap is None else float(gap)
@@ -106,7 +112,7 @@ class MujocoClothLock:
         self.reset()
 
     def reset(self) -> None:
-        self.data.eq_active[self.eq] = 0
+        self.data.eq_active[self.eqs] = 0
         self.vertex, self.force, self.n = -1, 0.0, 0
 
     def _pinch(self) -> tuple[float, np.ndarray | None]:
@@ -138,20 +144,25 @@ class MujocoClothLock:
             else:
                 opened = self.force <= 0.0  # a pad left the cloth: the gripper opened
             if opened:
-                d.eq_active[self.eq] = 0
+                d.eq_active[self.eqs] = 0
                 self.vertex = -1
             return
         if self.force < self.min_force_n or p is None:
             return
         P = d.flexvert_xpos[self.v0: self.v0 + len(self.vert_body)]
-        v = int(np.argmin(np.linalg.norm(P - p, axis=1)))
+        dist = np.linalg.norm(P - p, axis=1)
+        order = np.argsort(dist)
+        # the nearest vertex, then (one equality each) the others in the pinch: a load spread over
+        # the pinched patch, not hung on one vertex that the elastic cloth lets stretch away
+        held = [int(order[0])] + [int(v) for v in order[1:len(self.eqs)] if dist[v] <= self.radius_m]
         m = self.model
         R, x = d.xmat[self.body].reshape(3, 3), d.xpos[self.body]
-        m.eq_obj2id[self.eq] = self.vert_body[v]
-        m.eq_data[self.eq, 0:3] = R.T @ (P[v] - x)  # anchor in the finger frame, where the vertex is now
-        m.eq_data[self.eq, 3:6] = 0.0  # the vertex body's origin
-        d.eq_active[self.eq] = 1
-        self.vertex = v
+        for e, v in zip(self.eqs, held):
+            m.eq_obj2id[e] = self.vert_body[v]
+            m.eq_data[e, 0:3] = R.T @ (P[v] - x)  # anchor in the finger frame, where the vertex is now
+            m.eq_data[e, 3:6] = 0.0  # the vertex body's origin
+            d.eq_active[e] = 1
+        self.vertex = held[0]
         self.gap_at_lock = self._pad_gap()
 
     def _pad_gap(self) -> float:
