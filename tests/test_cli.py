@@ -81,3 +81,15 @@ def test_show_svg_and_png(tmp_path):
     p = vtbt("show", "trees/demo.yaml", "--format", "png", "-o", str(tmp_path / "demo.png"))
     assert (tmp_path / "demo.png").read_bytes()[:4] == b"\x89PNG"
     assert list(tmp_path.glob(".vtbt-*")) == []  # no temporary left behind
+
+
+def test_run_writes_the_trees_outputs(tmp_path):
+    import json
+
+    (tmp_path / "t.yaml").write_text("tree: t\nblackboard: {n: 1}\nroot:\n  sequence:\n"
+                                     "    - skill: increment\n      inputs: {value: \"{n}\"}\n      outputs: {result: \"{m}\"}\n")
+    out = tmp_path / "o.json"
+    p = vtbt("run", str(tmp_path / "t.yaml"), "--backend", "mock", "--record", str(tmp_path / "r"), "--outputs", str(out))
+    assert p.returncode == 0, p.stderr
+    got = json.loads(out.read_text())
+    assert got["n"] == 1 and got["m"] == 2

@@ -105,7 +105,36 @@ def cmd_run(ns: argparse.Namespace) -> int:
         line += f" ({res.reason})"
     print(line)
     print(f"  log: {res.log_path}  (vtbt log {os.path.dirname(res.log_path)})")
+    if ns.outputs:
+        _write_outputs(ns.outputs, res.blackboard)
     return res.exit_code
+
+
+def _write_outputs(path: str, blackboard: dict[str, Any]) -> None:
+    """The root scope's blackboard at the end of a run, as JSON (what the tree wrote: a grasp pose,
+    a force profile); values JSON cannot hold are written as their repr. Written atomically."""
+    import json
+
+    import numpy as np
+
+    def plain(v: Any) -> Any:
+        if isinstance(v, np.ndarray):
+            return v.tolist()
+        if isinstance(v, (np.floating, np.integer, np.bool_)):
+            return v.item()
+        if isinstance(v, (list, tuple)):
+            return [plain(x) for x in v]
+        if isinstance(v, dict):
+            return {str(k): plain(x) for k, x in v.items()}
+        if v is None or isinstance(v, (bool, int, float, str)):
+            return v
+        return repr(v)
+
+    top = {k[1:]: plain(v) for k, v in blackboard.items() if k.count("/") == 1}
+    tmp = f"{path}.tmp"
+    with open(tmp, "w") as f:
+        json.dump(top, f)
+    os.replace(tmp, path)
 
 
 def cmd_log(ns: argparse.Namespace) -> int:
@@ -260,6 +289,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--record", metavar="DIR", help="record every sensor stream, robot state, command and the event "
                    "log here (without it: only the event log, in runs/TREE-TIME/)")
     p.add_argument("--set", action="append", metavar="KEY=VALUE", help="blackboard value before the first tick")
+    p.add_argument("--outputs", metavar="FILE.json", help="write the tree's blackboard (root scope) here at the end")
     p.set_defaults(fn=cmd_run)
 
     p = sub.add_parser("log", help="print a run's event log as a timeline")

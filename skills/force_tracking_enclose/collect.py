@@ -44,19 +44,21 @@ def _grasp_steps(search_z: float, x_left: float, x_right: float) -> list[dict[st
     ]
 
 
-def _run(doc: dict[str, Any], robot: str, seed: int, max_time_s: float) -> Any:
-    from vtbt.backends.base import make_backend
-    from vtbt.bt.loader import load_tree
-    from vtbt.runtime.runner import run
+def _run(doc: dict[str, Any], robot: str, seed: int, max_time_s: float) -> tuple[int, dict[str, Any], str]:
+    """Run the collection tree as ``vtbt run`` does (a skill package never drives a backend itself):
+    (exit status, the tree's blackboard, what vtbt printed)."""
+    import subprocess
+
+    import yaml
 
     with tempfile.TemporaryDirectory(prefix="vtbt-collect-") as d:
-        import yaml
-
-        path = os.path.join(d, "collect.yaml")
+        path, out = os.path.join(d, "collect.yaml"), os.path.join(d, "outputs.json")
         Path(path).write_text(yaml.safe_dump(doc, sort_keys=False))
-        tree = load_tree(path)
-        backend = make_backend("mujoco", robot=robot)
-        return run(tree, backend, seed=seed, max_time_s=max_time_s)
+        cmd = [sys.executable, "-m", "vtbt.cli", "run", path, "--robot", robot, "--seed", str(seed),
+               "--max-time", str(max_time_s), "--outputs", out]
+        p = subprocess.run(cmd, capture_output=True, text=True)
+        bb = json.loads(Path(out).read_text()) if os.path.exists(out) else {}
+        return p.returncode, bb, (p.stdout + p.stderr).strip()
 
 
 def _save(out: str, arrays: dict[str, np.ndarray], meta: dict[str, Any]) -> None:
@@ -97,15 +99,14 @@ def collect_demo(argv: list[str]) -> int:
         {"skill": "wait", "name": "settle", "params": {"duration_s": 3.0}},
         {"skill": "verify_hanging", "name": "hangs"},
     ]
-    r = _run({"tree": "collect_tshirt_demo", "root": {"sequence": steps}}, ns.robot, ns.seed, 240.0)
-    bb = {k.split("/")[-1]: v for k, v in r.blackboard.items()}
-    if r.status != "SUCCESS":
-        print(f"vtbt collect tshirt-demo: the taught path did not hang the shirt ({r.failed_node}: {r.reason}); "
-              "nothing written", file=sys.stderr)
+    rc, bb, said = _run({"tree": "collect_tshirt_demo", "root": {"sequence": steps}}, ns.robot, ns.seed, 240.0)
+    if rc != 0:
+        print(f"vtbt collect tshirt-demo: the taught path did not hang the shirt; nothing written\n{said}",
+              file=sys.stderr)
         return 1
     F_d = np.asarray(bb["forces"], float)
     meta = {"command": "vtbt collect tshirt-demo " + shlex.join(argv), "robot": ns.robot, "seed": ns.seed,
-            "x_grasp": list(map(float, bb["x_grasp"])), "sim_s": r.sim_s}
+            "x_grasp": list(map(float, bb["x_grasp"]))}
     _save(ns.out, {"X_d": X_d, "F_d": F_d}, meta)
     print(f"{ns.out}: {len(X_d)} waypoints, peak shear {np.linalg.norm(F_d, axis=1).max():.2f} px, shirt hung")
     return 0
@@ -126,13 +127,12 @@ def collect_field(argv: list[str]) -> int:
          "inputs": {"x_grasp": "{x_grasp}"}, "outputs": {"X": "{X}", "F": "{F}"}},
         {"skill": "open_gripper", "name": "release"},
     ]
-    r = _run({"tree": "collect_tshirt_field", "root": {"sequence": steps}}, ns.robot, ns.seed, 3600.0)
-    if r.status != "SUCCESS":
-        raise VtbtError(f"the sweep did not finish ({r.failed_node}: {r.reason}); nothing written")
-    bb = {k.split("/")[-1]: v for k, v in r.blackboard.items()}
+    rc, bb, said = _run({"tree": "collect_tshirt_field", "root": {"sequence": steps}}, ns.robot, ns.seed, 3600.0)
+    if rc != 0:
+        raise VtbtError(f"the sweep did not finish; nothing written\n{said}")
     X, F = np.asarray(bb["X"], float), np.asarray(bb["F"], float)
     meta = {"command": "vtbt collect tshirt-field " + shlex.join(argv), "robot": ns.robot, "seed": ns.seed,
-            "x_grasp": list(map(float, bb["x_grasp"])), "sim_s": r.sim_s}
+            "x_grasp": list(map(float, bb["x_grasp"]))}
     _save(ns.out, {"X": X, "F": F}, meta)
     print(f"{ns.out}: {len(X)} grid points, shear up to {np.linalg.norm(F, axis=1).max():.2f} px")
     return 0
