@@ -22,15 +22,13 @@ from __future__ import annotations
 from typing import Any, Iterator
 
 import numpy as np
-from py_trees.common import Status
 
 from skills.common.poses import pose
+from skills.common.stepwise import StepwiseSkill
 from vtbt.bt.ports import REQUIRED, Param, Port
 from vtbt.bt.registry import register_skill
-from vtbt.bt.skill import Skill
 from vtbt.errors import VtbtError
 from vtbt.robot.interfaces import Arm, TactileSensor
-from vtbt.robot.messages import MotionStatus
 
 from .demo import load_demo
 from .model import ForceTracker
@@ -42,7 +40,7 @@ def plane_force(frame: Any) -> np.ndarray:
 
 
 @register_skill("force_tracking_enclose")
-class ForceTrackingEnclose(Skill):
+class ForceTrackingEnclose(StepwiseSkill):
     """Walk the enclosing trajectory from ``x_grasp`` while reading the pad's shear.
 
     SUCCESS at the trajectory's end (the gripper still closed: releasing is the tree's step);
@@ -91,31 +89,20 @@ class ForceTrackingEnclose(Skill):
             self.field = load_field(self.p["field"])
 
     def initialise(self) -> None:
-        super().initialise()
-        self.deadline = self.clock_s() + self.p["timeout_s"]
-        self.waiting: MotionStatus | None = None
-        self.until = -1.0
         self.visited: list[list[float]] = []
         self.forces: list[list[float]] = []
         self.peak = 0.0
-        self.steps = self._walk()
+        super().initialise()
 
     # -- motion helpers ------------------------------------------------------------------------
     def _world(self, x: np.ndarray) -> np.ndarray:
         return np.array([self.origin[0] + x[0], self.p["plane_y"], self.origin[2] + x[1]])
 
-    def _wait(self, st: MotionStatus) -> Iterator[None]:
-        self.waiting = st
-        yield
-        if st.state == "aborted":
-            raise VtbtError(f"motion aborted: {st.reason}")
-
     def _go(self, x: np.ndarray) -> Iterator[None]:
         """Move to plane point ``x`` (relative to the grasp), settle, read the pad: self.F."""
-        yield from self._wait(self.arm.move_linear(pose(self._world(x), self.p["rpy_deg"]),
-                                                   speed_m_s=self.p["speed_m_s"]))
-        self.until = self.clock_s() + self.p["settle_s"]
-        yield
+        yield from self.wait(self.arm.move_linear(pose(self._world(x), self.p["rpy_deg"]),
+                                                  speed_m_s=self.p["speed_m_s"]))
+        yield from self.settle(self.p["settle_s"])
         self.F = plane_force(self.pad.read())
         mag = float(np.linalg.norm(self.F))
         self.peak = max(self.peak, mag)
@@ -128,7 +115,7 @@ class ForceTrackingEnclose(Skill):
         self.forces.append([float(v) for v in self.F])
 
     # -- the three ways of choosing the next waypoint -------------------------------------------
-    def _walk(self) -> Iterator[None]:
+    def steps(self) -> Iterator[None]:
         self.origin = np.asarray(self.read("x_grasp"), float)
         method = self.p["method"]
         tracker = ForceTracker(self.field, self.X_d, self.F_d, affine=self.p["affine"]) if method == "tracking" else None
@@ -166,30 +153,13 @@ class ForceTrackingEnclose(Skill):
         step = J.T @ np.linalg.solve(J @ J.T + lam * np.eye(2), F_goal - self.F)
         return x + step
 
-    def update(self) -> Status:
-        if self.clock_s() > self.deadline:
-            self.arm.stop("enclose timed out")
-            return self.fail(f"timed out after {self.p['timeout_s']:g} s")
-        if self.waiting is not None and not self.waiting.done:
-            return Status.RUNNING
-        if self.clock_s() < self.until:
-            return Status.RUNNING
-        self.waiting = None
-        try:
-            next(self.steps)
-        except StopIteration:
-            self._outputs()
-            return Status.SUCCESS
-        except VtbtError as e:
-            self._outputs()
-            return self.fail(str(e))
-        return Status.RUNNING
+    def finished(self, ok: bool) -> None:
+        self._outputs()
+
+    def stop_motion(self, reason: str) -> None:
+        self.arm.stop(reason)
 
     def _outputs(self) -> None:
         self.write("trajectory", self.visited)
         self.write("forces", self.forces)
         self.write("peak_force_px", self.peak)
-
-    def terminate(self, new_status: Status) -> None:
-        if new_status is Status.INVALID and self.waiting is not None and not self.waiting.done:
-            self.arm.stop("halted by the tree")

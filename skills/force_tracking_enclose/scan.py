@@ -54,7 +54,7 @@ class TactileFieldScan(ForceTrackingEnclose):
         self.arm = robot.part(self.p["arm"], Arm)
         self.pad = robot.part(self.p["pad"], TactileSensor)
 
-    def _walk(self) -> Iterator[None]:
+    def steps(self) -> Iterator[None]:
         self.origin = np.asarray(self.read("x_grasp"), float)
         h = self.p["step_m"]
         nx = int(round(self.p["left_m"] / h))

@@ -19,20 +19,18 @@ from __future__ import annotations
 from typing import Any, Iterator
 
 import numpy as np
-from py_trees.common import Status
 
 from skills.common.poses import pose
+from skills.common.stepwise import StepwiseSkill
 from vtbt.bt.ports import Param, Port
 from vtbt.bt.registry import register_skill
-from vtbt.bt.skill import Skill
 from vtbt.errors import VtbtError
 from vtbt.perception.tactile import ssim
 from vtbt.robot.interfaces import Arm, Gripper, TactileSensor
-from vtbt.robot.messages import MotionStatus
 
 
 @register_skill("tactile_binary_search_grasp")
-class TactileBinarySearchGrasp(Skill):
+class TactileBinarySearchGrasp(StepwiseSkill):
     """Binary-search the cloth edge between ``x_left`` (no cloth) and ``x_right`` (cloth) by
     closing the gripper and comparing tactile images by SSIM (T-shirt paper, Algorithm 1).
 
@@ -77,38 +75,23 @@ class TactileBinarySearchGrasp(Skill):
         self.grip = robot.part(self.p["gripper"], Gripper)
         self.pad = robot.part(self.p["pad"], TactileSensor)
 
-    def initialise(self) -> None:
-        super().initialise()
-        self.deadline = self.clock_s() + self.p["timeout_s"]
-        self.steps = self._search()
-        self.waiting: MotionStatus | None = None
-        self.until = -1.0
-        self.error = ""
-
-    # -- the algorithm, as a generator that yields while a motion runs ------------------------
+    # -- the algorithm, as steps that yield while a motion runs (skills/common/stepwise.py) -------
     def _move(self, x: np.ndarray) -> Iterator[None]:
-        yield from self._wait(self.arm.move_linear(pose(x, self.rpy), speed_m_s=self.p["speed_m_s"]))
+        yield from self.wait(self.arm.move_linear(pose(x, self.rpy), speed_m_s=self.p["speed_m_s"]))
 
     def _close(self, width: float) -> Iterator[None]:
-        yield from self._wait(self.grip.close_to(width, force_n=self.p["force_n"]))
-        self.until = self.clock_s() + self.p["settle_s"]
-        yield  # let the gel settle, then the caller reads the pad
-
-    def _wait(self, st: MotionStatus) -> Iterator[None]:
-        self.waiting = st
-        yield
-        if st.state == "aborted":
-            raise VtbtError(st.reason)
+        yield from self.wait(self.grip.close_to(width, force_n=self.p["force_n"]))
+        yield from self.settle(self.p["settle_s"])  # let the gel settle, then the caller reads the pad
 
     def _image(self) -> np.ndarray:
         return self.pad.read().image
 
-    def _search(self) -> Iterator[None]:
+    def steps(self) -> Iterator[None]:
         xl, xr = np.asarray(self.read("x_left"), float), np.asarray(self.read("x_right"), float)
         self.rpy = self.read("rpy_deg")
         w = self.p["close_width_m"]
         delta = self.p["delta_frac"] * self.grip.max_width_m
-        yield from self._wait(self.grip.open())
+        yield from self.wait(self.grip.open())
         yield from self._move(xl)
         images = {}
         for name, width in (("minus", w - delta), ("w", w), ("plus", w + delta)):  # lines 1-3
@@ -117,7 +100,7 @@ class TactileBinarySearchGrasp(Skill):
         T_w = images["w"]
         threshold = min(ssim(T_w, images["minus"]), ssim(T_w, images["plus"])) - self.p["margin"]  # line 4
         self.write("threshold", threshold)
-        yield from self._wait(self.grip.open())  # line 5
+        yield from self.wait(self.grip.open())  # line 5
         probes = 0
         if self.p["verify_right"]:
             yield from self._move(xr)
@@ -125,7 +108,7 @@ class TactileBinarySearchGrasp(Skill):
             probes += 1
             if ssim(self._image(), T_w) > threshold:
                 raise VtbtError(f"x_right {np.round(xr, 3).tolist()} holds no cloth: the search range is wrong")
-            yield from self._wait(self.grip.open())
+            yield from self.wait(self.grip.open())
         while np.linalg.norm(xr - xl) > self.p["interval_m"] + 1e-9:  # line 6
             mid = 0.5 * (xl + xr)
             yield from self._move(mid)  # line 7
@@ -135,28 +118,10 @@ class TactileBinarySearchGrasp(Skill):
                 xl = mid
             else:
                 xr = mid
-            yield from self._wait(self.grip.open())  # line 14
+            yield from self.wait(self.grip.open())  # line 14
         self.write("x_grasp", xr)  # line 16
         self.write("probes", probes)
 
-    def update(self) -> Status:
-        if self.clock_s() > self.deadline:
-            self.arm.stop("search timed out")
-            return self.fail(f"timed out after {self.p['timeout_s']:g} s")
-        if self.waiting is not None and not self.waiting.done:
-            return Status.RUNNING
-        if self.clock_s() < self.until:
-            return Status.RUNNING
-        self.waiting = None
-        try:
-            next(self.steps)
-        except StopIteration:
-            return Status.SUCCESS
-        except VtbtError as e:
-            return self.fail(str(e))
-        return Status.RUNNING
-
-    def terminate(self, new_status: Status) -> None:
-        if new_status is Status.INVALID and self.waiting is not None and not self.waiting.done:
-            self.arm.stop("halted by the tree")
-            self.grip.stop()
+    def stop_motion(self, reason: str) -> None:
+        self.arm.stop(reason)
+        self.grip.stop()
