@@ -106,35 +106,23 @@ def cmd_run(ns: argparse.Namespace) -> int:
     print(line)
     print(f"  log: {res.log_path}  (vtbt log {os.path.dirname(res.log_path)})")
     if ns.outputs:
-        _write_outputs(ns.outputs, res.blackboard)
+        _write_outputs(ns.outputs, res.outputs)
     return res.exit_code
 
 
-def _write_outputs(path: str, blackboard: dict[str, Any]) -> None:
+def _write_outputs(path: str, outputs: dict[str, Any]) -> None:
     """The root scope's blackboard at the end of a run, as JSON (what the tree wrote: a grasp pose,
-    a force profile); values JSON cannot hold are written as their repr. Written atomically."""
+    a force profile); numpy values as the recorder writes them, anything else JSON cannot hold as
+    its repr. Written atomically."""
     import json
 
-    import numpy as np
+    from .runtime.recorder import _json
 
-    def plain(v: Any) -> Any:
-        if isinstance(v, np.ndarray):
-            return v.tolist()
-        if isinstance(v, (np.floating, np.integer, np.bool_)):
-            return v.item()
-        if isinstance(v, (list, tuple)):
-            return [plain(x) for x in v]
-        if isinstance(v, dict):
-            return {str(k): plain(x) for k, x in v.items()}
-        if v is None or isinstance(v, (bool, int, float, str)):
-            return v
-        return repr(v)
+    def default(v: Any) -> Any:
+        plain = _json(v)
+        return repr(v) if plain is v else plain
 
-    top = {k[1:]: plain(v) for k, v in blackboard.items() if k.count("/") == 1}
-    tmp = f"{path}.tmp"
-    with open(tmp, "w") as f:
-        json.dump(top, f)
-    os.replace(tmp, path)
+    _atomic_write(path, json.dumps(outputs, default=default))
 
 
 def cmd_log(ns: argparse.Namespace) -> int:

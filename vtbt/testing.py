@@ -137,8 +137,7 @@ class Harness:
             backend = self._backend(None, tree.file.robot)
         r = run(tree, self._backend(backend), rate_hz=rate_hz or self.rate_hz, max_time_s=max_time_s or self.max_time_s,
                 seed=seed, blackboard=bb)
-        top = {k[1:]: v for k, v in r.blackboard.items() if k.count("/") == 1}
-        return HarnessResult(status=r.status, outputs=top, events=r.events, reason=r.reason, failed_node=r.failed_node,
+        return HarnessResult(status=r.status, outputs=r.outputs, events=r.events, reason=r.reason, failed_node=r.failed_node,
                              sim_s=r.sim_s, ticks=r.ticks, blackboard=r.blackboard, run=r)
 
 

@@ -48,6 +48,11 @@ class RunResult:
     def exit_code(self) -> int:
         return EXIT[self.status]
 
+    @property
+    def outputs(self) -> dict[str, Any]:
+        """The root scope's keys (``/name``), by name: what the tree as a whole wrote."""
+        return {k[1:]: v for k, v in self.blackboard.items() if k.count("/") == 1}
+
 
 class _Stop:
     def __init__(self) -> None:
