@@ -73,12 +73,16 @@ class ForceTrackingEnclose(StepwiseSkill):
         "peak_force_px": Port("float", "largest shear proxy seen"),
     }
 
-    def setup(self, **kwargs: Any) -> None:
+    def _parts(self) -> None:
+        """The arm that walks and the pad that feels (shared with the dataset scan)."""
         robot = self.ctx.robot
         if robot is None:
-            raise VtbtError("skill 'force_tracking_enclose' needs a robot")
+            raise VtbtError(f"skill '{self.skill_name}' needs a robot")
         self.arm = robot.part(self.p["arm"], Arm)
         self.pad = robot.part(self.p["pad"], TactileSensor)
+
+    def setup(self, **kwargs: Any) -> None:
+        self._parts()
         self.X_d, self.F_d = load_demo(self.p["demo"])
         self.field = None
         if self.p["method"] == "tracking":
@@ -153,13 +157,10 @@ class ForceTrackingEnclose(StepwiseSkill):
         step = J.T @ np.linalg.solve(J @ J.T + lam * np.eye(2), F_goal - self.F)
         return x + step
 
-    def finished(self, ok: bool) -> None:
-        self._outputs()
-
     def stop_motion(self, reason: str) -> None:
         self.arm.stop(reason)
 
-    def _outputs(self) -> None:
+    def finished(self, ok: bool) -> None:
         self.write("trajectory", self.visited)
         self.write("forces", self.forces)
         self.write("peak_force_px", self.peak)

@@ -45,14 +45,7 @@ class TactileFieldScan(ForceTrackingEnclose):
     }
 
     def setup(self, **kwargs: Any) -> None:
-        from vtbt.errors import VtbtError
-        from vtbt.robot.interfaces import Arm, TactileSensor
-
-        robot = self.ctx.robot
-        if robot is None:
-            raise VtbtError("skill 'tactile_field_scan' needs a robot")
-        self.arm = robot.part(self.p["arm"], Arm)
-        self.pad = robot.part(self.p["pad"], TactileSensor)
+        self._parts()  # no demonstration and no field: the scan is what makes them
 
     def steps(self) -> Iterator[None]:
         self.origin = np.asarray(self.read("x_grasp"), float)
@@ -73,6 +66,6 @@ class TactileFieldScan(ForceTrackingEnclose):
                     reach = i  # the sensor's limit: the region ends here, and the row back starts here
                     break
 
-    def _outputs(self) -> None:
+    def finished(self, ok: bool) -> None:
         self.write("X", getattr(self, "X", []))
         self.write("F", getattr(self, "Fs", []))
