@@ -100,7 +100,6 @@ class MujocoClothLock:
             if m.eq_type[e] != mujoco.mjtEq.mjEQ_CONNECT or m.eq_obj1id[e] != self.body:
                 raise VtbtError(f"cloth_lock part '{name}': equality '{eq}' must be a connect with body1 '{body}'")
             self.eqs.append(e)
-        self.eq = self.eqs[0]
         self.radius_m = float(settings.get("radius_m", 0.015))
         self.min_force_n = float(settings.get("min_force_n", 1.0))
         gap = settings.get("release_gap_m")
