@@ -71,7 +71,7 @@ def test_start_state_is_half_inserted(vtbt_harness):
         assert arm_enclosure(V, t.labels["faces"], t.points["hanger"], t.points["right_tip"]).enclosed
         assert not arm_enclosure(V, t.labels["faces"], t.points["hanger"], t.points["left_tip"]).enclosed
         clamped = clamped_vertices(SHIRTS["medium"], mesh)
-        assert np.abs(V[clamped] - mesh.points[clamped]).max() < 0.01
+        assert np.abs(V[clamped] - mesh.points[clamped]).max() < 0.02  # held where the hand holds it (+-1.5 cm along the arm)
         assert safety_margin(V[t.labels["neckline"]], t.points["left_tip"]) < -0.1  # collar far inside the tip
         starts.append(V)
     assert np.abs(starts[0] - starts[1]).max() > 0.002  # seeds differ
@@ -81,3 +81,29 @@ def test_verify_hanging_fails_on_the_start_state(vtbt_harness):
     res = vtbt_harness.run_skill("verify_hanging", robot=str(STATION / "setup.yaml"), max_time_s=1.0)
     assert res.status == "FAILURE" and "left 0%" in res.reason, res.reason
     assert res.outputs["right_enclosed"] is True and res.outputs["left_enclosed"] is False
+
+
+def test_a_pinch_on_the_shirt_is_felt_and_held_and_open_fingers_hold_nothing(vtbt_harness):
+    """Both pads feel the pinched shirt (normal force on the gel, not cancelled by the crumpled
+    triangles' scattered contact normals), the lock holds it, and it lets go when the fingers open."""
+    from vtbt.backends.mujoco.backend import MujocoBackend
+    from vtbt.robot.interfaces import Gripper, TactileSensor
+
+    b = MujocoBackend(robot=str(STATION / "setup.yaml"))
+    tool = [0.0, 90.0, 0.0]
+    edge = [0.74, -0.03, 0.46]  # 2-6 cm inside the left edge of the hanging half
+    approach = {"tree": "pinch", "root": {"sequence": [
+        {"skill": "open_gripper"},
+        {"skill": "move_to_pose", "inputs": {"position": [0.46, -0.03, 0.46], "rpy_deg": tool}},
+        {"skill": "move_to_pose", "params": {"linear": True, "speed_m_s": 0.05}, "inputs": {"position": edge, "rpy_deg": tool}},
+    ]}}
+    assert vtbt_harness.run_tree(approach, backend=b, max_time_s=30).status == "SUCCESS"
+    lock = next(c for c in b.controllers if type(c).__name__ == "MujocoClothLock")  # the run's own
+    assert lock.vertex < 0  # the open fingers straddle the shirt and touch it: no pinch
+    b.run_until(b.robot.part("gripper", Gripper).close_to(0.0008, force_n=10.0))
+    b.advance(0.3)
+    frames = [b.robot.part(p, TactileSensor).read() for p in ("left_pad", "right_pad")]
+    assert all(f.contact and f.normal_force_n > 1.0 for f in frames), [f.normal_force_n for f in frames]
+    assert lock.vertex >= 0
+    b.run_until(b.robot.part("gripper", Gripper).open())
+    assert lock.vertex < 0

@@ -1,62 +1,91 @@
 tree: hang_tshirt
 description: >
   The T-shirt paper's pipeline (Sec. III): the hanger's right half is inside the shirt and its
-  other end is free. Find the shirt's left edge on a search line by touch (Algorithm 1, retried
-  once from a wider range), grasp it, walk the enclosing trajectory tracking the demonstration's
-  shear (Algorithm 2; the gel's force limit stops it and releases the shirt safely), release,
-  step back and check from the scene that the shirt hangs on both hanger arms.
+  other end is free; the shirt's left half hangs below it. Find the shirt's edge on a search line
+  by touch (Algorithm 1, retried once from a wider range), grasp it (search and grasp once more
+  if the pads feel no shirt), walk the enclosing trajectory
+  tracking the demonstration's shear (Algorithm 2; the force limit stops it and releases the shirt
+  safely), release, draw the fingers out and check from the scene that the shirt hangs on both
+  hanger arms.
 robot: tshirt_hanging
 tick_hz: 50
 blackboard:
-  search_left: [0.62, 0.0, 0.49]    # Algorithm 1's x_left: surely no shirt between the fingers (world, m)
-  search_right: [0.80, 0.0, 0.49]   # x_right: surely shirt
-  wide_left: [0.56, 0.0, 0.49]      # the retry's wider range
-  wide_right: [0.86, 0.0, 0.49]
-  up: [0.0, 0.0, 0.0]               # tool pointing up: the fingers straddle the hanging shirt
+  ready: [0.46, -0.03, 0.46]        # left of the hanging shirt, fingers pointing at it (world, m)
+  search_left: [0.58, -0.03, 0.46]  # Algorithm 1's x_left: surely no shirt between the fingers
+  search_right: [0.74, -0.03, 0.46] # x_right: surely shirt
+  wide_left: [0.55, -0.03, 0.46]    # the retry's wider range
+  wide_right: [0.78, -0.03, 0.46]   # (the search line runs 3 cm in front of the hanger plane, where the drooped half hangs)
+  tool: [0.0, 90.0, 0.0]            # fingers pointing +x along the search line, closing across the hanger plane
 root:
   name: hang_tshirt
   sequence:
     - skill: open_gripper
       name: open
-    - name: find_edge
-      fallback:
-        - name: search
-          timeout:
-            skill: tactile_binary_search_grasp
-            params: {close_width_m: 0.0008, force_n: 10.0}
-            inputs: {x_left: "{search_left}", x_right: "{search_right}", rpy_deg: "{up}"}
-            outputs: {x_grasp: "{x_grasp}", probes: "{probes}"}
-          seconds: 90
-        - name: search_again_wider
-          timeout:
-            skill: tactile_binary_search_grasp
-            params: {close_width_m: 0.0008, force_n: 10.0}
-            inputs: {x_left: "{wide_left}", x_right: "{wide_right}", rpy_deg: "{up}"}
-            outputs: {x_grasp: "{x_grasp}", probes: "{probes}"}
-          seconds: 90
     - skill: move_to_pose
-      name: to_grasp
-      params: {linear: true, speed_m_s: 0.05}
-      inputs: {position: "{x_grasp}", rpy_deg: "{up}"}
-    - skill: close_gripper
-      name: grasp
-      params: {force_n: 10.0, expect_object: false}
-    - skill: cloth_held
-      name: grasp_felt
-      params: {pads: [left_pad, right_pad], locks: [cloth_lock], hold_s: 0.3, timeout_s: 2.0}
+      name: to_ready
+      inputs: {position: "{ready}", rpy_deg: "{tool}"}
+    - name: find_and_grasp
+      retry:
+        name: search_and_grasp
+        sequence:
+          - name: find_edge
+            fallback:
+              - name: search
+                timeout:
+                  skill: tactile_binary_search_grasp
+                  params: {close_width_m: 0.0008, force_n: 10.0}
+                  inputs: {x_left: "{search_left}", x_right: "{search_right}", rpy_deg: "{tool}"}
+                  outputs: {x_grasp: "{x_grasp}", probes: "{probes}"}
+                seconds: 90
+              - name: search_again_wider
+                timeout:
+                  skill: tactile_binary_search_grasp
+                  params: {close_width_m: 0.0008, force_n: 10.0}
+                  inputs: {x_left: "{wide_left}", x_right: "{wide_right}", rpy_deg: "{tool}"}
+                  outputs: {x_grasp: "{x_grasp}", probes: "{probes}"}
+                seconds: 90
+          - skill: move_to_pose
+            name: to_grasp
+            params: {linear: true, speed_m_s: 0.05}
+            inputs: {position: "{x_grasp}", rpy_deg: "{tool}", offset: [0.015, 0.0, 0.0]}  # the 18.6 mm pad over cloth, not half off the edge
+          - skill: close_gripper
+            name: grasp
+            params: {force_n: 10.0, expect_object: false}
+          - name: felt_or_reopen
+            fallback:
+              - skill: cloth_held
+                name: grasp_felt
+                params: {pads: [left_pad, right_pad], locks: [cloth_lock], hold_s: 0.3, timeout_s: 2.0}
+              - name: reopen
+                sequence:
+                  - skill: open_gripper
+                    name: let_go_empty
+                  - force_failure:
+                      skill: log
+                      params: {message: "the grasp holds no shirt (the edge moved after the search): searching again"}
+                    name: report_empty_grasp
+      attempts: 2
     - name: enclose_or_let_go
       fallback:
         - name: enclose
           timeout:
-            skill: force_tracking_enclose
-            params:
-              method: tracking
-              demo: skills/force_tracking_enclose/data/demo_medium.npz
-              field: skills/force_tracking_enclose/data/field_medium.pt
-              force_limit_px: 10.0
-            inputs: {x_grasp: "{x_grasp}"}
-            outputs: {peak_force_px: "{peak_force_px}", trajectory: "{trajectory}", forces: "{forces}"}
-          seconds: 120
+            name: walk_and_measure
+            parallel:
+              - skill: force_tracking_enclose
+                name: walk
+                params:
+                  method: tracking
+                  demo: skills/force_tracking_enclose/data/demo_medium.npz
+                  field: skills/force_tracking_enclose/data/field_medium.pt
+                  rpy_deg: [0.0, 90.0, 0.0]
+                  force_limit_px: 12.0
+                inputs: {x_grasp: "{x_grasp}"}
+                outputs: {peak_force_px: "{peak_force_px}", trajectory: "{trajectory}", forces: "{forces}", x_end: "{x_end}"}
+              - skill: collar_margin
+                name: margin
+                outputs: {margin_m: "{margin_m}"}
+            success: one
+          seconds: 150
         - name: safe_abort
           sequence:
             - skill: open_gripper
@@ -67,8 +96,12 @@ root:
               name: report_abort
     - skill: open_gripper
       name: release
+    - skill: move_to_pose
+      name: draw_fingers_out
+      params: {linear: true, speed_m_s: 0.05}
+      inputs: {position: "{x_end}", rpy_deg: "{tool}", offset: [-0.08, 0.0, 0.0]}
     - skill: wait
       name: let_it_settle
-      params: {duration_s: 3.0}
+      params: {duration_s: 2.0}
     - skill: verify_hanging
       name: hangs_on_both_arms

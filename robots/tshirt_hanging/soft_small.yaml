@@ -2,7 +2,7 @@
 name: tshirt_soft_small
 description: >
   The T-shirt paper's hanging station: a hanger held in space with its right half inside the
-  'soft_small' T-shirt (16 N/m, 3.13 cm mesh), one Gen3 with
+  'soft_small' T-shirt (60 N/m, 3.13 cm mesh), one Gen3 with
   the tactile gripper. episode.py restores the settled half-inserted state and jitters it per seed.
 scene: scene_soft_small.xml
 episode: episode.py
@@ -13,7 +13,7 @@ parts:
   front: {type: camera, camera: front, width: 640, height: 480}
   cloth_lock: {type: cloth_lock, flex: shirt, pads: [kinova_gen3_2f140/left_pad, kinova_gen3_2f140/right_pad],
                body: kinova_gen3_2f140/left_finger,
-               equality: [grasp_lock_0, grasp_lock_1, grasp_lock_2, grasp_lock_3, grasp_lock_4, grasp_lock_5], min_force_n: 0.1, check_hz: 500, release_gap_m: 0.004,
+               equality: [grasp_lock_0, grasp_lock_1, grasp_lock_2, grasp_lock_3, grasp_lock_4, grasp_lock_5], min_force_n: 0.1, check_hz: 500, release_gap_m: 0.004, max_gap_m: 0.015,
                radius_m: 0.04}
   episode: {type: episode}
   truth:

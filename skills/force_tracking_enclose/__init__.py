@@ -2,7 +2,7 @@
 and its two baselines (fixed-position, local force-gradient), driving the arm through the
 enclosing motion."""
 
-from . import collect, train  # noqa: F401 - register `vtbt collect tshirt-*`, `vtbt train tactile-field`
+from . import bench, collect, train  # noqa: F401 - register `vtbt collect tshirt-*`, `vtbt train tactile-field`, `vtbt bench hanging`
 from .behaviour import ForceTrackingEnclose
 from .scan import TactileFieldScan
 

@@ -56,7 +56,8 @@ class ForceTrackingEnclose(StepwiseSkill):
         "field": Param("str", "", "tactile field N_o (vtbt train tactile-field); tracking only"),
         "affine": Param("bool", False, "Eq. 4 with a full affine M instead of M = I"),
         "rpy_deg": Param("vec3", [0.0, 0.0, 0.0], "tool orientation held through the motion"),
-        "plane_y": Param("float", 0.0, "the hanger plane (world y, m)", range=(None, None)),
+        "plane_y": Param("float", 0.0, "the hanger plane (world y, m): the walk draws the collar in it, so that its "
+                         "two sides pass either side of the free tip", range=(None, None)),
         "speed_m_s": Param("float", 0.05, "speed between waypoints", range=(0.001, 0.5)),
         "settle_s": Param("float", 0.15, "wait at each waypoint before reading the pad", range=(0.0, None)),
         "force_limit_px": Param("float", 10.0, "abort above this mean marker displacement", range=(0.0, None)),
@@ -71,6 +72,7 @@ class ForceTrackingEnclose(StepwiseSkill):
         "trajectory": Port("list", "waypoints reached, world (x, z) in the hanger plane"),
         "forces": Port("list", "shear proxy measured at each waypoint (px)"),
         "peak_force_px": Port("float", "largest shear proxy seen"),
+        "x_end": Port("vec3", "the last waypoint reached (world, m): where the shirt is let go"),
     }
 
     def _parts(self) -> None:
@@ -161,6 +163,8 @@ class ForceTrackingEnclose(StepwiseSkill):
         self.arm.stop(reason)
 
     def finished(self, ok: bool) -> None:
+        if self.visited:
+            self.write("x_end", [self.visited[-1][0], self.p["plane_y"], self.visited[-1][1]])
         self.write("trajectory", self.visited)
         self.write("forces", self.forces)
         self.write("peak_force_px", self.peak)

@@ -26,22 +26,29 @@ from vtbt.commands import register_command
 from vtbt.errors import VtbtError
 
 STATION = "robots/tshirt_hanging/setup.yaml"
-UP = [0.0, 0.0, 0.0]
+TREE = "trees/hang_tshirt.yaml"
+TOOL = [0.0, 90.0, 0.0]
+GRASPED = "find_and_grasp"  # the tree's step that ends with the shirt held
 
 
-def _grasp_steps(search_z: float, x_left: float, x_right: float) -> list[dict[str, Any]]:
-    return [
-        {"skill": "open_gripper", "name": "open"},
-        {"skill": "tactile_binary_search_grasp", "name": "find_edge",
-         "params": {"close_width_m": 0.0008, "force_n": 10.0},
-         "inputs": {"x_left": [x_left, 0.0, search_z], "x_right": [x_right, 0.0, search_z], "rpy_deg": UP},
-         "outputs": {"x_grasp": "{x_grasp}"}},
-        {"skill": "move_to_pose", "name": "to_grasp", "params": {"linear": True, "speed_m_s": 0.05},
-         "inputs": {"position": "{x_grasp}", "rpy_deg": UP}},
-        {"skill": "close_gripper", "name": "grasp", "params": {"force_n": 10.0, "expect_object": False}},
-        {"skill": "cloth_held", "name": "grasp_felt",
-         "params": {"pads": ["left_pad", "right_pad"], "locks": ["cloth_lock"], "hold_s": 0.3, "timeout_s": 2.0}},
-    ]
+def _grasp_part(search_z: float | None) -> tuple[dict[str, Any], list[dict[str, Any]]]:
+    """The hanging tree's own first steps, up to the felt grasp (``find_and_grasp``; its blackboard
+    too), so that the demonstration and D start from the grasp the task itself makes; ``search_z``
+    moves the search line (and the ready pose) to another height."""
+    import yaml
+
+    from .demo import resolve
+
+    doc = yaml.safe_load(resolve(TREE).read_text())
+    steps = doc["root"]["sequence"]
+    names = [st.get("name") for st in steps]
+    if GRASPED not in names:
+        raise VtbtError(f"{TREE}: no top-level step named '{GRASPED}' to collect after")
+    bb = dict(doc.get("blackboard", {}))
+    if search_z is not None:
+        for k in ("ready", "search_left", "search_right", "wide_left", "wide_right"):
+            bb[k] = [bb[k][0], bb[k][1], float(search_z)]
+    return bb, steps[: names.index(GRASPED) + 1]
 
 
 def _run(doc: dict[str, Any], robot: str, seed: int, max_time_s: float) -> tuple[int, dict[str, Any], str]:
@@ -76,9 +83,7 @@ def _save(out: str, arrays: dict[str, np.ndarray], meta: dict[str, Any]) -> None
 def _common(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--robot", default=STATION, help="the hanging station setup (default: the medium shirt)")
     ap.add_argument("--seed", type=int, default=0)
-    ap.add_argument("--search-z", type=float, default=0.45, help="height of the grasp search line (m)")
-    ap.add_argument("--x-left", type=float, default=0.62, help="Algorithm 1's x_left (no shirt)")
-    ap.add_argument("--x-right", type=float, default=0.80, help="Algorithm 1's x_right (shirt)")
+    ap.add_argument("--search-z", type=float, default=None, help="height of the grasp search line (m; default: the tree's)")
 
 
 @register_command("collect", "tshirt-demo", "the demonstration: walk a taught path on the trained shirt, keep it if it hangs the shirt")
@@ -91,15 +96,20 @@ def collect_demo(argv: list[str]) -> int:
     ap.add_argument("--out", default="skills/force_tracking_enclose/data/demo_medium.npz")
     ns = ap.parse_args(argv)
     X_d = load_path(ns.path)
-    steps = _grasp_steps(ns.search_z, ns.x_left, ns.x_right) + [
+    bb0, steps = _grasp_part(ns.search_z)
+    steps = steps + [
         {"skill": "force_tracking_enclose", "name": "walk_taught_path",
-         "params": {"method": "fixed", "demo": ns.path, "force_limit_px": 14.0},
-         "inputs": {"x_grasp": "{x_grasp}"}, "outputs": {"forces": "{forces}", "trajectory": "{trajectory}"}},
+         "params": {"method": "fixed", "demo": ns.path, "force_limit_px": 14.0, "rpy_deg": TOOL},
+         "inputs": {"x_grasp": "{x_grasp}"},
+         "outputs": {"forces": "{forces}", "trajectory": "{trajectory}", "x_end": "{x_end}"}},
         {"skill": "open_gripper", "name": "release"},
-        {"skill": "wait", "name": "settle", "params": {"duration_s": 3.0}},
+        {"skill": "move_to_pose", "name": "draw_fingers_out", "params": {"linear": True, "speed_m_s": 0.05},
+         "inputs": {"position": "{x_end}", "rpy_deg": TOOL, "offset": [-0.08, 0.0, 0.0]}},
+        {"skill": "wait", "name": "settle", "params": {"duration_s": 2.0}},
         {"skill": "verify_hanging", "name": "hangs"},
     ]
-    rc, bb, said = _run({"tree": "collect_tshirt_demo", "root": {"sequence": steps}}, ns.robot, ns.seed, 240.0)
+    rc, bb, said = _run({"tree": "collect_tshirt_demo", "blackboard": bb0, "root": {"sequence": steps}},
+                        ns.robot, ns.seed, 300.0)
     if rc != 0:
         print(f"vtbt collect tshirt-demo: the taught path did not hang the shirt; nothing written\n{said}",
               file=sys.stderr)
@@ -117,17 +127,22 @@ def collect_field(argv: list[str]) -> int:
     ap = argparse.ArgumentParser(prog="vtbt collect tshirt-field")
     _common(ap)
     ap.add_argument("--step", type=float, default=0.01, help="grid spacing (m; the paper: 1 cm)")
-    ap.add_argument("--left", type=float, default=0.40, help="how far left the grid may reach (m)")
-    ap.add_argument("--top-z", type=float, default=0.64, help="upper boundary: the hanger's bottom (m)")
+    ap.add_argument("--left", type=float, default=0.22, help="how far left the grid may reach (m)")
+    ap.add_argument("--top-z", type=float, default=0.63, help="upper boundary: the hanger's bottom (m)")
+    ap.add_argument("--clear-x", type=float, default=0.48, help="left of this x (past the free tip) rows rise higher (m)")
+    ap.add_argument("--free-top-z", type=float, default=0.72, help="upper boundary past the tip (m)")
     ap.add_argument("--out", default="skills/force_tracking_enclose/data/field_medium_D.npz")
     ns = ap.parse_args(argv)
-    steps = _grasp_steps(ns.search_z, ns.x_left, ns.x_right) + [
+    bb0, steps = _grasp_part(ns.search_z)
+    steps = steps + [
         {"skill": "tactile_field_scan", "name": "sweep_grid",
-         "params": {"step_m": ns.step, "left_m": ns.left, "below_m": 0.02, "top_z_m": ns.top_z},
+         "params": {"step_m": ns.step, "left_m": ns.left, "below_m": 0.02, "top_z_m": ns.top_z, "rpy_deg": TOOL,
+                    "clear_x_m": ns.clear_x, "free_top_z_m": ns.free_top_z},
          "inputs": {"x_grasp": "{x_grasp}"}, "outputs": {"X": "{X}", "F": "{F}"}},
         {"skill": "open_gripper", "name": "release"},
     ]
-    rc, bb, said = _run({"tree": "collect_tshirt_field", "root": {"sequence": steps}}, ns.robot, ns.seed, 3600.0)
+    rc, bb, said = _run({"tree": "collect_tshirt_field", "blackboard": bb0, "root": {"sequence": steps}},
+                        ns.robot, ns.seed, 3600.0)
     if rc != 0:
         raise VtbtError(f"the sweep did not finish; nothing written\n{said}")
     X, F = np.asarray(bb["X"], float), np.asarray(bb["F"], float)

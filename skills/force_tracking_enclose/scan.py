@@ -1,7 +1,9 @@
 """Dataset D (T-shirt paper, Sec. IV-A): shear measured on a grid in the hanger plane.
 
 The region starts at the grasp point and extends leftwards until the shear reaches the sensor's
-limit; its lower boundary is 2 cm below the grasp, its upper boundary the hanger. The gripper,
+limit; its lower boundary is 2 cm below the grasp, its upper boundary the hanger - and past the
+hanger's free tip (left of ``clear_x_m``), where the enclosing motion lifts the collar over the
+tip, up to ``free_top_z_m``. The gripper,
 holding the shirt, sweeps the grid row by row (serpentine, so each move is one grid step) and a row
 ends early where the shear passes ``stop_px``.
 """
@@ -31,6 +33,9 @@ class TactileFieldScan(ForceTrackingEnclose):
         "left_m": Param("float", 0.3, "how far left of the grasp the grid may reach", range=(0.0, 1.0)),
         "below_m": Param("float", 0.02, "lower boundary below the grasp", range=(0.0, 0.5)),
         "top_z_m": Param("float", 0.64, "upper boundary: the hanger's lowest point (world z)", range=(None, None)),
+        "clear_x_m": Param("float", -1.0e9, "left of this world x (past the free tip) rows may rise above the hanger",
+                           range=(None, None)),
+        "free_top_z_m": Param("float", -1.0e9, "upper boundary left of clear_x_m (world z)", range=(None, None)),
         "stop_px": Param("float", 10.0, "a row ends where the shear passes this (the sensor's limit)",
                          range=(0.0, None)),
         "force_limit_px": Param("float", 14.0, "abort above this (the pad's saturation)", range=(0.0, None)),
@@ -51,12 +56,18 @@ class TactileFieldScan(ForceTrackingEnclose):
         self.origin = np.asarray(self.read("x_grasp"), float)
         h = self.p["step_m"]
         nx = int(round(self.p["left_m"] / h))
-        rows = np.arange(-self.p["below_m"], self.p["top_z_m"] - self.origin[2] + 1e-9, h)
+        top = max(self.p["top_z_m"], self.p["free_top_z_m"])
+        rows = np.arange(-self.p["below_m"], top - self.origin[2] + 1e-9, h)
         self.X: list[list[float]] = []
         self.Fs: list[list[float]] = []
         reach = nx
         for r, dz in enumerate(rows):
-            cols = range(0, reach + 1) if r % 2 == 0 else range(reach, -1, -1)
+            first = 0  # above the hanger only the columns past its free tip
+            if self.origin[2] + dz > self.p["top_z_m"] + 1e-9:
+                first = int(np.ceil((self.origin[0] - self.p["clear_x_m"]) / h - 1e-9))
+            if first > reach:
+                continue
+            cols = range(first, reach + 1) if r % 2 == 0 else range(reach, first - 1, -1)
             for i in cols:
                 x = np.array([-i * h, dz])
                 yield from self._go(x)

@@ -65,7 +65,8 @@ class Monitor:
         reason = ""
         if new is FAILURE:
             reason = getattr(node, "feedback_message", "") or ""
-            if node._vt_originates:
+            inner = self.cause is not None and self.cause[0].startswith(node._vt_path + "/")
+            if node._vt_originates and (reason or not inner):  # a decorator passing on its child's failure keeps the child as the cause
                 self.cause = (node._vt_path, reason)
             elif self.cause is not None:
                 reason = reason or f"because {self.cause[0]} failed"

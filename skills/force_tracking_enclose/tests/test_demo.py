@@ -21,7 +21,9 @@ def test_resample_keeps_the_ends_and_spaces_points_1cm():
 def test_shipped_path_loads(tmp_path):
     X, F = load_demo("robots/tshirt_hanging/demo_path.yaml")
     assert X.shape[1] == 2 and len(X) > 20 and np.all(F == 0)
-    assert X[:, 0].min() < -0.2  # it reaches past the free hanger tip
+    # the search leaves the grasp about 7 cm right of the free hanger tip; the path reaches past it
+    # and rises above the hanger (0.19 m over the search line)
+    assert X[:, 0].min() < -0.1 and X[:, 1].max() > 0.19
 
 
 def test_recorded_demo_round_trips_and_bad_files_are_named(tmp_path):

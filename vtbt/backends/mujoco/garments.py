@@ -61,7 +61,7 @@ class TShirt:
     rows: int = 11  # down from the shoulders
     spacing_m: float = 0.0333
     neck: tuple[int, int] = (3, 9)  # neckline between these top-row columns
-    young_pa: float = 4.0e4
+    young_pa: float = 1.5e5
     thickness_m: float = 1.0e-3
     mass_kg: float = 0.12
     layer_gap_m: float = 0.012
@@ -76,13 +76,15 @@ class TShirt:
 
 
 # The paper's five shirts (Fig. 5): (a) medium, trained; (b, d) soft small/large; (c, e) stiff.
+# young x thickness 150 N/m for the medium knit, 60 N/m soft, 400 N/m stiff (the notes' strip test:
+# 50-2000 N/m spans soft to stiff knit); sizes 0.94x / 1x / 1.06x.
 SHIRTS = {
     "medium": TShirt("medium"),
-    "soft_small": TShirt("soft_small", spacing_m=0.0313, young_pa=1.6e4, rgba=(0.85, 0.45, 0.35, 1)),
-    "soft_large": TShirt("soft_large", spacing_m=0.0353, young_pa=1.6e4, rgba=(0.35, 0.7, 0.4, 1)),
-    "stiff_small": TShirt("stiff_small", spacing_m=0.0313, young_pa=6.0e4, thickness_m=2.0e-3,
+    "soft_small": TShirt("soft_small", spacing_m=0.0313, young_pa=6.0e4, rgba=(0.85, 0.45, 0.35, 1)),
+    "soft_large": TShirt("soft_large", spacing_m=0.0353, young_pa=6.0e4, rgba=(0.35, 0.7, 0.4, 1)),
+    "stiff_small": TShirt("stiff_small", spacing_m=0.0313, young_pa=2.0e5, thickness_m=2.0e-3,
                           mass_kg=0.2, rgba=(0.25, 0.25, 0.3, 1)),
-    "stiff_large": TShirt("stiff_large", spacing_m=0.0353, young_pa=6.0e4, thickness_m=2.0e-3,
+    "stiff_large": TShirt("stiff_large", spacing_m=0.0353, young_pa=2.0e5, thickness_m=2.0e-3,
                           mass_kg=0.22, rgba=(0.8, 0.75, 0.3, 1)),
 }
 
@@ -187,7 +189,8 @@ def scene_xml(shirt: TShirt, hanger: Hanger = Hanger()) -> str:
     <geom name="board_back" type="box" pos="{cx} 0.04 0.4" size="0.6 0.02 0.4" contype="2" conaffinity="2" rgba="0 0 0 0"/>
     <camera name="front" pos="{cx - 0.1} -1.1 0.6" xyaxes="1 0 0 0 0.1 1" fovy="42.66"/>
     <flexcomp name="shirt" type="direct" dim="2" point="{pts}" element="{tris}" radius="0.002" mass="{shirt.mass_kg}" rgba="{rgba}">
-      <contact condim="4" friction="0.8 0.01 0.001" selfcollide="{shirt.self_collide}" solref="0.004 1"/>
+      <!-- priority: the cloth's stiffer contact wins over the soft gel's, else a 10 N pinch pushes the pads through a 3 cm triangle -->
+      <contact priority="1" condim="4" friction="0.8 0.01 0.001" selfcollide="{shirt.self_collide}" solref="0.004 1"/>
       <elasticity young="{shirt.young_pa:g}" poisson="0.3" thickness="{shirt.thickness_m:g}" elastic2d="both" damping="{shirt.damping:g}"/>
     </flexcomp>
   </worldbody>
@@ -229,7 +232,7 @@ parts:
   front: {{type: camera, camera: front, width: 640, height: 480}}
   cloth_lock: {{type: cloth_lock, flex: shirt, pads: [kinova_gen3_2f140/left_pad, kinova_gen3_2f140/right_pad],
                body: kinova_gen3_2f140/left_finger,
-               equality: [{", ".join(f"grasp_lock_{k}" for k in range(LOCK_VERTICES))}], min_force_n: 0.1, check_hz: 500, release_gap_m: 0.004,
+               equality: [{", ".join(f"grasp_lock_{k}" for k in range(LOCK_VERTICES))}], min_force_n: 0.1, check_hz: 500, release_gap_m: 0.004, max_gap_m: 0.015,
                radius_m: 0.04}}
   episode: {{type: episode}}
   truth:
@@ -239,25 +242,66 @@ parts:
 """
 
 
-def settle_start_state(setup_path: str, shirt: TShirt, droop_s: float = 2.5, settle_s: float = 1.5) -> dict:
-    """The half-inserted state, made physically: the shirt starts draped on both arms with the left
-    arm's collisions off, so its left half drops through and hangs below that arm; then collisions
-    come back and the shirt settles. Returns the arrays ``episode.py`` restores."""
+class _Hand:
+    """The other hand, while a start state is made: it holds a few cloth vertices and carries them
+    along straight lines (their positions and velocities are set each step, as a grasp would)."""
+
+    def __init__(self, backend, vertices: list[int]):
+        m, d = backend.model, backend.data
+        self.b = backend
+        f = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_FLEX, "shirt")
+        bodies = m.flex_vertbodyid[m.flex_vertadr[f] + np.asarray(vertices)]
+        self.q = [int(m.jnt_qposadr[m.body_jntadr[b]]) for b in bodies]
+        self.v = [int(m.jnt_dofadr[m.body_jntadr[b]]) for b in bodies]
+        self.q0 = [d.qpos[q:q + 3].copy() for q in self.q]
+        self.off = np.zeros(3)
+
+    def move(self, delta: tuple[float, float, float], speed_m_s: float = 0.08) -> None:
+        dt = self.b.model.opt.timestep
+        start, delta = self.off.copy(), np.asarray(delta, float)
+        n = max(1, int(np.linalg.norm(delta) / speed_m_s / dt))
+        for k in range(1, n + 1):
+            self.off = start + delta * k / n
+            self.b.step()
+            for q, v, q0 in zip(self.q, self.v, self.q0):
+                self.b.data.qpos[q:q + 3] = q0 + self.off
+                self.b.data.qvel[v:v + 3] = delta / (n * dt)
+
+
+def cloth_dofs(model: mujoco.MjModel, flex: str = "shirt") -> np.ndarray:
+    f = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_FLEX, flex)
+    bodies = model.flex_vertbodyid[model.flex_vertadr[f]: model.flex_vertadr[f] + model.flex_vertnum[f]]
+    return np.array([model.jnt_dofadr[model.body_jntadr[b]] + k for b in bodies for k in range(3)])
+
+
+def settle_start_state(setup_path: str, shirt: TShirt, drag: float = 0.01, settle_s: float = 4.0) -> dict:
+    """The half-inserted state, made physically: the shirt is draped on both arms between two
+    boards that keep it flat; a hand takes the left shoulder (seam next to the neck), lifts it off
+    the left arm over the tip (up, left past the tip with the collar stretched, down, back under
+    the arm) and lets go; the boards go and the shirt comes to rest hanging from the right arm,
+    under air-like drag on its vertices (flex vertices feel no fluid forces). Returns the arrays
+    ``episode.py`` restores."""
     from .backend import MujocoBackend
 
     b = MujocoBackend(robot=setup_path)
     b.episode_module = None  # no start state to restore yet: that is what we are making
     b.start(0)
     m, d = b.model, b.data
-    left = m.geom("hanger_left").id
     boards = [m.geom("board_front").id, m.geom("board_back").id]
-    ct, ca = int(m.geom_contype[left]), int(m.geom_conaffinity[left])
-    m.geom_contype[left] = m.geom_conaffinity[left] = 0
     m.geom_conaffinity[boards] = 3  # a shirt hangs flat, not crumpled
-    b.advance(droop_s)
-    m.geom_contype[left], m.geom_conaffinity[left] = ct, ca
-    b.advance(settle_s)
+    b.advance(1.0)
+    mesh = shirt_mesh(shirt, Hanger())
+    hand = _Hand(b, [mesh.vertex(c, 0) for c in range(1, shirt.neck[0] + 1)])
+    s = shirt.spacing_m
+    for delta in ((-0.6 * s, 0, 0.03), (-3.6 * s, 0, 0.0), (0, 0, -0.16), (1.8 * s, 0, 0.0)):
+        hand.move(delta)
+    b.advance(2.5)
     m.geom_conaffinity[boards] = 2
+    dofs = cloth_dofs(m)
+    damping = m.dof_damping[dofs].copy()
+    m.dof_damping[dofs] = drag  # the swing dies down as it would in air
+    b.advance(settle_s)
+    m.dof_damping[dofs] = damping
     b.advance(0.1)
     return {"qpos": d.qpos.copy(), "qvel": d.qvel.copy(), "time": np.array(d.time)}
 

@@ -77,7 +77,11 @@ class MujocoClothLock:
     ``radius_m`` (0.015) of the pinch, nearest first, one each), ``min_force_n`` (1.0),
     ``check_hz`` (100): how often the pads' contacts are examined, ``release_gap_m`` (unset): if
     given, a held lock lets go only once the pads are this much further apart than when it engaged
-    (the gripper opened), so a cloth whose contacts flicker under load is not dropped."""
+    (the gripper opened), so a cloth whose contacts flicker under load is not dropped;
+    ``slip_force_n`` (unset): the pinch's friction limit - a held cloth pulling harder than this
+    slips out of the fingers (the lock lets go), as an overloaded grasp does; ``max_gap_m`` (unset):
+    no pinch while the pads' centres are further apart than this (open fingers inside a garment
+    touch both its layers)."""
 
     def __init__(self, name: str, settings: dict[str, Any], model: mujoco.MjModel, data: mujoco.MjData):
         self.name, self.model, self.data = name, model, data
@@ -104,6 +108,11 @@ class MujocoClothLock:
         self.min_force_n = float(settings.get("min_force_n", 1.0))
         gap = settings.get("release_gap_m")
         self.release_gap_m = None if gap is None else float(gap)
+        slip = settings.get("slip_force_n")
+        self.slip_force_n = None if slip is None else float(slip)
+        wide = settings.get("max_gap_m")
+        self.max_gap_m = None if wide is None else float(wide)
+        self.slipped = False
         self.gap_at_lock = 0.0
         self.every = max(1, round(1.0 / (float(settings.get("check_hz", 100.0)) * m.opt.timestep)))
         self.v0 = m.flex_vertadr[self.flex]
@@ -113,6 +122,19 @@ class MujocoClothLock:
     def reset(self) -> None:
         self.data.eq_active[self.eqs] = 0
         self.vertex, self.force, self.n = -1, 0.0, 0
+        self.slipped = False
+
+    def carried_n(self) -> float:
+        """Magnitude of the force the held patch pulls the finger with (its equalities' forces)."""
+        d = self.data
+        rows = d.efc_type[:d.nefc] == mujoco.mjtConstraint.mjCNSTR_EQUALITY
+        total = np.zeros(3)
+        for e in self.eqs:
+            if d.eq_active[e]:
+                f = d.efc_force[:d.nefc][rows & (d.efc_id[:d.nefc] == e)]
+                if f.size == 3:
+                    total += f
+        return float(np.linalg.norm(total))
 
     def _pinch(self) -> tuple[float, np.ndarray | None]:
         """(smaller pad normal force on this flex, mean contact point) over the current contacts."""
@@ -142,12 +164,18 @@ class MujocoClothLock:
                 opened = self._pad_gap() > self.gap_at_lock + self.release_gap_m
             else:
                 opened = self.force <= 0.0  # a pad left the cloth: the gripper opened
-            if opened:
+            slipped = self.slip_force_n is not None and self.carried_n() > self.slip_force_n
+            if opened or slipped:
                 d.eq_active[self.eqs] = 0
                 self.vertex = -1
+                self.slipped = slipped
             return
-        if self.force < self.min_force_n or p is None:
-            return
+        if self.slipped and self._pad_gap() > self.gap_at_lock + (self.release_gap_m or 0.004):
+            self.slipped = False  # the fingers opened after the slip: the next pinch may hold again
+        if self.force < self.min_force_n or p is None or self.slipped:
+            return  # a cloth that slipped out is not caught again until the fingers reopen
+        if self.max_gap_m is not None and self._pad_gap() > self.max_gap_m:
+            return  # open fingers brushing two layers of a garment are no pinch
         P = d.flexvert_xpos[self.v0: self.v0 + len(self.vert_body)]
         dist = np.linalg.norm(P - p, axis=1)
         order = np.argsort(dist)

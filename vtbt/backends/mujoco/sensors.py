@@ -31,6 +31,9 @@ def _id(model: mujoco.MjModel, kind: mujoco.mjtObj, name: str, what: str) -> int
     return i
 
 
+FACE_TOL_M = 0.002  # a contact this close to the gel's plane is on the gel (flex radius + penetration)
+
+
 class MujocoTactile:
     """An optical tactile pad: depth seen from behind the gel -> indentation -> shaded image + markers.
 
@@ -63,10 +66,17 @@ class MujocoTactile:
         self.last_indentation: np.ndarray | None = None
 
     def forces(self) -> tuple[float, np.ndarray, bool]:
-        """(normal force pressing the gel, shear in image (u, v) axes, whether cloth touches), N."""
+        """(normal force pressing the gel, shear in image (u, v) axes, whether cloth touches), N.
+
+        The normal force is the sum of the contacts' own normal forces over the contacts on the gel
+        face (not on the pad's sides): a cloth pinched between two pads is a crumple of triangles
+        whose contact normals scatter (flex-box collision), so the projection of their net force
+        onto the face normal can cancel while the gel is pressed hard."""
         m, d = self.model, self.data
         R = d.cam_xmat[self.cam].reshape(3, 3)  # columns: camera x, y, z in world
+        face = d.cam_xpos[self.cam] - self.cfg.camera_gap_m * R[:, 2]  # the camera looks along -z
         total = np.zeros(3)
+        pressed = 0.0
         cloth = False
         f6 = np.zeros(6)
         for i in range(d.ncon):
@@ -76,11 +86,14 @@ class MujocoTactile:
             mujoco.mj_contactForce(m, d, i, f6)
             fw = c.frame.reshape(3, 3).T @ f6[:3]  # on geom2, world frame
             total += fw if c.geom[1] == self.pad else -fw
+            if abs(float((c.pos - face) @ R[:, 2])) <= FACE_TOL_M:
+                pressed += abs(float(f6[0]))
             cloth = cloth or bool(c.flex[0] >= 0 or c.flex[1] >= 0)
-        total += self._held_force()
-        normal = float(total @ R[:, 2])  # object pushes the gel toward its camera (+z)
+        held = self._held_force()
+        total += held
+        normal = pressed + max(float(held @ R[:, 2]), 0.0)  # a held cloth pulling into the gel presses it too
         shear = np.array([total @ R[:, 0], -(total @ R[:, 1])])  # image u = camera x, v = -camera y
-        return max(normal, 0.0), shear, cloth
+        return normal, shear, cloth
 
     def _held_force(self) -> np.ndarray:
         """Force (world) that active connect equalities hanging on this pad's finger carry: a

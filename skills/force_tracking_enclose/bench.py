@@ -1,0 +1,224 @@
+"""``vtbt bench hanging``: the T-shirt paper's Table I and Fig. 10 on the five simulated shirts.
+
+Each run is the whole task tree (``trees/hang_tshirt.yaml``: search, grasp, enclose, release,
+verify) in its own ``vtbt run``, once with the proposed force tracking and once with the
+fixed-position trajectory, from the same seeded start state and the same search-line height
+(jittered by +-2 cm per run, the paper's Fig. 8). Success is the tree's own verdict: the shirt
+hangs on both hanger arms after release, judged from the simulation state. The margin is
+``collar_margin``'s reading (the collar end past the free tip when the gripper reaches the tip's
+height). Per-step compute of the tracking update (Eq. 3 + Eq. 4) is timed in this process on the
+shipped field and demonstration.
+
+Writes ``results.json`` (every run), ``table1.txt`` and ``fig10_<shirt>.png`` under ``--out``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import copy
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from vtbt.commands import register_command
+from vtbt.errors import VtbtError
+
+from .collect import TREE
+from .demo import resolve
+
+SHIRTS = ["medium", "soft_small", "soft_large", "stiff_small", "stiff_large"]
+METHODS = {"proposed": "tracking", "fixed": "fixed"}
+
+
+def _setup(shirt: str) -> str:
+    return "robots/tshirt_hanging/" + ("setup.yaml" if shirt == "medium" else f"{shirt}.yaml")
+
+
+def _find(node: Any, name: str) -> dict | None:
+    if isinstance(node, dict):
+        if node.get("name") == name and "skill" in node:
+            return node
+        children = node.values()
+    elif isinstance(node, list):
+        children = node
+    else:
+        return None
+    for c in children:
+        hit = _find(c, name)
+        if hit is not None:
+            return hit
+    return None
+
+
+def tree_for(doc: dict, method: str, search_dz: float) -> dict:
+    """The task tree with the enclosing method chosen and the search line moved by ``search_dz``."""
+    doc = copy.deepcopy(doc)
+    walk = _find(doc["root"], "walk")
+    if walk is None:
+        raise VtbtError(f"{TREE}: no skill node named 'walk' (the enclosing motion)")
+    walk.setdefault("params", {})["method"] = method
+    bb = doc.setdefault("blackboard", {})
+    for k in ("ready", "search_left", "search_right", "wide_left", "wide_right"):
+        if k in bb:
+            bb[k] = [bb[k][0], bb[k][1], round(bb[k][2] + search_dz, 4)]
+    return doc
+
+
+def run_one(doc: dict, robot: str, seed: int, max_time_s: float = 400.0) -> dict[str, Any]:
+    import yaml
+
+    with tempfile.TemporaryDirectory(prefix="vtbt-bench-") as d:
+        path, out = os.path.join(d, "tree.yaml"), os.path.join(d, "outputs.json")
+        Path(path).write_text(yaml.safe_dump(doc, sort_keys=False))
+        cmd = [sys.executable, "-m", "vtbt.cli", "run", path, "--robot", robot, "--seed", str(seed),
+               "--max-time", str(max_time_s), "--outputs", out]
+        t0 = time.perf_counter()
+        p = subprocess.run(cmd, capture_output=True, text=True)
+        bb = json.loads(Path(out).read_text()) if os.path.exists(out) else {}
+    said = (p.stdout + p.stderr).strip().splitlines()
+    return {"success": p.returncode == 0, "rc": p.returncode, "wall_s": time.perf_counter() - t0,
+            "margin_m": bb.get("margin_m"), "peak_force_px": bb.get("peak_force_px"),
+            "forces": bb.get("forces", []), "trajectory": bb.get("trajectory", []),
+            "x_grasp": bb.get("x_grasp"), "verdict": said[-1] if said else ""}
+
+
+def step_compute_ms(demo: str, field: str, n: int = 200) -> dict[str, float]:
+    """Median and p90 wall time of one ForceTracker update (Eq. 3 + Eq. 4) past the 6-point warm-up."""
+    from .demo import load_demo
+    from .model import ForceTracker
+    from .train import load_field
+
+    import torch
+
+    torch.set_num_threads(1)  # as a control process would run it (tests/bench/force_tracking.py does too)
+    X_d, F_d = load_demo(demo)
+    No = load_field(str(resolve(field)))
+    rng = np.random.default_rng(0)
+    times = []
+    while len(times) < n:
+        tr = ForceTracker(No, X_d, F_d)
+        x = X_d[0].copy()
+        for t in range(len(X_d) - 1):
+            F = 1.3 * F_d[t] + rng.normal(0, 0.2, 2) + 0.5  # a stiffer shirt than the demonstration's
+            t0 = time.perf_counter()
+            nxt = tr.next_waypoint(t, x, F)
+            dt = time.perf_counter() - t0
+            if t >= 6:
+                times.append(dt * 1e3)
+            x = nxt if nxt is not None else X_d[t + 1]
+    a = np.array(times[:n])
+    return {"median_ms": float(np.median(a)), "p90_ms": float(np.percentile(a, 90)), "n": len(a)}
+
+
+def _table(results: dict, shirts: list[str], runs: int, limit: float) -> str:
+    lines = [f"Table I (simulated): successes of {runs} runs, mean safety margin (collar end past the tip)",
+             f"{'shirt':<12}{'proposed':>10}{'margin':>9}{'fixed':>8}{'margin':>9}   peak shear, proposed"]
+    for s in shirts:
+        row = f"{s:<12}"
+        for m, width in (("proposed", 10), ("fixed", 8)):
+            rs = results[s][m]
+            mg = [r["margin_m"] for r in rs if r["margin_m"] is not None]
+            row += f"{sum(r['success'] for r in rs)}/{len(rs)}".rjust(width)
+            row += (f"{100 * np.mean(mg):.1f} cm" if mg else "-").rjust(9)
+        pk = [r["peak_force_px"] for r in results[s]["proposed"] if r["peak_force_px"] is not None]
+        row += f"   {max(pk):.2f} px (limit {limit:g})" if pk else "   -"
+        lines.append(row)
+    return "\n".join(lines)
+
+
+def _figure(path: Path, shirt: str, F_d: np.ndarray, runs: dict) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6, 3.5))
+    ax.plot(np.linalg.norm(F_d, axis=1), "k-", lw=2, label="demonstration (medium)")
+    for m, style in (("fixed", "b--"), ("proposed", "rx-")):
+        r = next((r for r in runs[m] if r["forces"]), None)
+        if r is not None:
+            ax.plot(np.linalg.norm(np.asarray(r["forces"]), axis=1), style, ms=3, label=f"{m} ({'ok' if r['success'] else 'failed'})")
+    ax.set_xlabel("waypoint")
+    ax.set_ylabel("shear |F| (mean marker px)")
+    ax.set_title(f"{shirt}: force profiles (cf. the paper's Fig. 10)")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name + ".", suffix=".png")
+    os.close(fd)
+    fig.savefig(tmp, dpi=120)
+    plt.close(fig)
+    os.replace(tmp, path)
+
+
+def _write(path: Path, text: str) -> None:
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name + ".")
+    with os.fdopen(fd, "w") as f:
+        f.write(text)
+    os.replace(tmp, path)
+
+
+@register_command("bench", "hanging", "Table I and Fig. 10 of the T-shirt paper: proposed vs fixed-position on five shirts")
+def bench_hanging(argv: list[str]) -> int:
+    import yaml
+    from tqdm import tqdm
+
+    ap = argparse.ArgumentParser(prog="vtbt bench hanging")
+    ap.add_argument("--runs", type=int, default=10, help="runs per shirt and method (the paper: 10)")
+    ap.add_argument("--shirts", nargs="*", default=SHIRTS, choices=SHIRTS)
+    ap.add_argument("--jitter", type=float, default=0.02, help="search-line height jitter, +- m (Fig. 8)")
+    ap.add_argument("--jobs", type=int, default=2, help="runs simulated at once")
+    ap.add_argument("--out", default="bench/hanging", help="folder for results.json, table1.txt, fig10_*.png")
+    ns = ap.parse_args(argv)
+    doc = yaml.safe_load(resolve(TREE).read_text())
+    walk = _find(doc["root"], "walk")
+    if walk is None:
+        raise VtbtError(f"{TREE}: no skill node named 'walk'")
+    demo, field = walk["params"]["demo"], walk["params"]["field"]
+    limit = float(walk["params"].get("force_limit_px", 10.0))
+    resolve(demo), resolve(field)  # fail now, not after an hour of runs
+    out = Path(ns.out)
+    out.mkdir(parents=True, exist_ok=True)
+
+    compute = step_compute_ms(demo, field)
+    print(f"tracking update (Eq. 3 + Eq. 4): median {compute['median_ms']:.2f} ms, p90 {compute['p90_ms']:.2f} ms "
+          f"over {compute['n']} steps (target: median <= 5 ms)")
+
+    jobs = []
+    for s in ns.shirts:
+        for k in range(ns.runs):
+            dz = float(np.random.default_rng(1000 + k).uniform(-ns.jitter, ns.jitter))
+            for m, method in METHODS.items():
+                jobs.append((s, m, k, dz, tree_for(doc, method, dz)))
+    results: dict[str, dict[str, list]] = {s: {m: [None] * ns.runs for m in METHODS} for s in ns.shirts}
+    with ThreadPoolExecutor(max_workers=max(1, ns.jobs)) as pool, tqdm(total=len(jobs), desc="hanging runs") as bar:
+        futures = {pool.submit(run_one, tree, _setup(s), k): (s, m, k, dz) for s, m, k, dz, tree in jobs}
+        for fut in futures:
+            s, m, k, dz = futures[fut]
+            r = fut.result()
+            r.update(seed=k, search_dz_m=dz)
+            results[s][m][k] = r
+            bar.update(1)
+            bar.set_postfix_str(f"{s} {m} #{k}: {'ok' if r['success'] else 'failed'}")
+    from .demo import load_demo
+
+    _, F_d = load_demo(demo)
+    table = _table(results, ns.shirts, ns.runs, limit)
+    print(table)
+    over = [(s, r["seed"]) for s in ns.shirts for r in results[s]["proposed"]
+            if r["peak_force_px"] is not None and r["peak_force_px"] > limit]
+    print(f"peak shear within the {limit:g} px limit in every proposed run: {'yes' if not over else 'no ' + str(over)}")
+    _write(out / "table1.txt", table + "\n")
+    _write(out / "results.json", json.dumps({"command": "vtbt bench hanging " + " ".join(argv),
+                                             "step_compute": compute, "results": results}, indent=1))
+    for s in ns.shirts:
+        _figure(out / f"fig10_{s}.png", s, F_d, results[s])
+    print(f"wrote {out}/results.json, table1.txt and fig10_<shirt>.png")
+    return 0

@@ -1,0 +1,44 @@
+"""`vtbt bench hanging`'s pieces that need no simulation: the tree it runs and the table it prints."""
+
+from __future__ import annotations
+
+import yaml
+
+from skills.force_tracking_enclose.bench import _table, tree_for
+from skills.force_tracking_enclose.collect import TREE
+from skills.force_tracking_enclose.demo import resolve
+
+
+def _walk(node):
+    if isinstance(node, dict):
+        if node.get("name") == "walk":
+            return node
+        node = list(node.values())
+    if isinstance(node, list):
+        for c in node:
+            hit = _walk(c)
+            if hit is not None:
+                return hit
+    return None
+
+
+def test_the_bench_tree_is_the_task_tree_with_the_method_and_the_search_height_changed():
+    doc = yaml.safe_load(resolve(TREE).read_text())
+    out = tree_for(doc, "fixed", -0.015)
+    assert _walk(out["root"])["params"]["method"] == "fixed"
+    assert _walk(doc["root"])["params"]["method"] == "tracking"  # the shipped tree is untouched
+    for k in ("ready", "search_left", "search_right", "wide_left", "wide_right"):
+        a, b = doc["blackboard"][k], out["blackboard"][k]
+        assert a[:2] == b[:2] and abs(b[2] - (a[2] - 0.015)) < 1e-9
+
+
+def test_table_counts_successes_and_averages_margins_per_method():
+    def run(ok, margin, peak):
+        return {"success": ok, "margin_m": margin, "peak_force_px": peak}
+
+    results = {"medium": {"proposed": [run(True, 0.03, 5.0), run(True, 0.05, 7.5)],
+                          "fixed": [run(False, None, 9.0), run(True, 0.01, 11.0)]}}
+    text = _table(results, ["medium"], 2, 12.0)
+    row = text.splitlines()[-1].split()
+    assert row[:7] == ["medium", "2/2", "4.0", "cm", "1/2", "1.0", "cm"]
+    assert "7.50 px (limit 12)" in text
