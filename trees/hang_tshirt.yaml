@@ -33,14 +33,14 @@ root:
               - name: search
                 timeout:
                   skill: tactile_binary_search_grasp
-                  params: {close_width_m: 0.0008, force_n: 10.0}
+                  params: {close_width_m: 0.0008, force_n: 10.0, retreat: true}
                   inputs: {x_left: "{search_left}", x_right: "{search_right}", rpy_deg: "{tool}"}
                   outputs: {x_grasp: "{x_grasp}", probes: "{probes}"}
                 seconds: 90
               - name: search_again_wider
                 timeout:
                   skill: tactile_binary_search_grasp
-                  params: {close_width_m: 0.0008, force_n: 10.0}
+                  params: {close_width_m: 0.0008, force_n: 10.0, retreat: true}
                   inputs: {x_left: "{wide_left}", x_right: "{wide_right}", rpy_deg: "{tool}"}
                   outputs: {x_grasp: "{x_grasp}", probes: "{probes}"}
                 seconds: 90

@@ -1,15 +1,15 @@
 # The demonstration path for the medium shirt: the polyline a person guides the gripper along (the
-# T-shirt paper teaches it in admittance mode), relative to the grasp point, in the vertical plane
-# through the grasp, parallel to the hanger (dx, dz in m; the free hanger tip is to the left, -x).
-# From a grasp on the left edge at the search line (the probes draw the edge left, to about 8 cm
-# right of the free tip) the collar is drawn left past the tip, lifted above it and laid back over it.
+# T-shirt paper teaches it in admittance mode), relative to the grasp point, in the hanger plane
+# (dx, dz in m; the free hanger tip is to the left, -x).
+# From a grasp on the left edge at the search line (about 20 cm right of the free tip) the collar
+# is drawn left past the tip, lifted above it and laid back over it.
 # Resampled every step_m. `vtbt collect tshirt-demo` walks it on the trained shirt and records the
 # shear at each waypoint.
 step_m: 0.01
 waypoints_m:
   - [0.0, 0.0]
-  - [-0.03, 0.04]
-  - [-0.155, 0.09]
-  - [-0.175, 0.14]
-  - [-0.175, 0.25]
-  - [-0.065, 0.25]
+  - [-0.17, 0.04]
+  - [-0.30, 0.09]
+  - [-0.32, 0.14]
+  - [-0.32, 0.25]
+  - [-0.21, 0.25]

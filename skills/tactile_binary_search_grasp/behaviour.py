@@ -8,6 +8,14 @@
    cloth (``x_right = mid``); release.
 3. ``x_grasp = x_right``: the probe nearest the edge that still holds cloth.
 
+``retreat`` (off by default): after each probe the fingers go back to ``x_left`` before the next:
+a hanging shirt that has just been pinched clings to the open fingers and is dragged along with
+them (4 cm per 4 cm on the simulated station), while one the fingers have left hangs back free.
+
+``confirm`` (default on) adds one check the paper does not need: x_grasp is probed again (stepping
+towards ``x_right`` by the interval while empty), because on a hanging shirt each pinch draws the
+edge a little along with the fingers and it may swing back after the last probe.
+
 One deviation, a ``margin`` (default 0.005) subtracted from the threshold: when the empty-pad
 images differ only by independent sensor noise, ``min`` of two noise samples still lies above a
 third about one time in three, so an empty probe would read as cloth that often. Empty-vs-empty
@@ -54,6 +62,9 @@ class TactileBinarySearchGrasp(StepwiseSkill):
         "verify_right": Param("bool", True, "probe x_right first and fail if it holds no cloth"),
         "margin": Param("float", 0.005, "subtracted from the calibrated threshold (see the module docstring)",
                         range=(0.0, 1.0)),
+        "retreat": Param("bool", False, "after each probe go back to x_left before the next, so that each probe finds "
+                         "the shirt hanging free (open fingers drag a hanging shirt along)"),
+        "confirm": Param("bool", True, "probe x_grasp again at the end, stepping towards x_right while it holds no cloth"),
         "timeout_s": Param("float", 120.0, "FAILURE if the search takes longer", range=(0.0, None)),
     }
     inputs = {
@@ -83,6 +94,11 @@ class TactileBinarySearchGrasp(StepwiseSkill):
         yield from self.wait(self.grip.close_to(width, force_n=self.p["force_n"]))
         yield from self.settle(self.p["settle_s"])  # let the gel settle, then the caller reads the pad
 
+    def _release(self) -> Iterator[None]:
+        yield from self.wait(self.grip.open())
+        if self.p["retreat"]:
+            yield from self._move(np.asarray(self.read("x_left"), float))
+
     def _image(self) -> np.ndarray:
         return self.pad.read().image
 
@@ -108,7 +124,7 @@ class TactileBinarySearchGrasp(StepwiseSkill):
             probes += 1
             if ssim(self._image(), T_w) > threshold:
                 raise VtbtError(f"x_right {np.round(xr, 3).tolist()} holds no cloth: the search range is wrong")
-            yield from self.wait(self.grip.open())
+            yield from self._release()
         while np.linalg.norm(xr - xl) > self.p["interval_m"] + 1e-9:  # line 6
             mid = 0.5 * (xl + xr)
             yield from self._move(mid)  # line 7
@@ -118,9 +134,29 @@ class TactileBinarySearchGrasp(StepwiseSkill):
                 xl = mid
             else:
                 xr = mid
-            yield from self.wait(self.grip.open())  # line 14
+            yield from self._release()  # line 14
+        if self.p["confirm"]:
+            xr, probes = yield from self._confirm(xr, T_w, threshold, probes)
         self.write("x_grasp", xr)  # line 16
         self.write("probes", probes)
+
+    def _confirm(self, x: np.ndarray, T_w: np.ndarray, threshold: float, probes: int) -> Iterator[Any]:
+        """Probe x_grasp once more, stepping towards x_right by ``interval_m`` while it is empty: a
+        hanging shirt follows the fingers a little, and may have swung back after the last probe."""
+        x0, x_end = np.asarray(self.read("x_left"), float), np.asarray(self.read("x_right"), float)
+        step = (x_end - x0) / max(float(np.linalg.norm(x_end - x0)), 1e-9) * self.p["interval_m"]
+        w = self.p["close_width_m"]
+        while True:
+            yield from self._move(x)
+            yield from self._close(w)
+            probes += 1
+            empty = ssim(self._image(), T_w) > threshold
+            yield from self._release()
+            if not empty:
+                return x, probes
+            if float(np.dot(x_end - x, step)) <= 1e-9:
+                raise VtbtError(f"the edge was lost: no cloth between x_grasp and x_right {np.round(x_end, 3).tolist()}")
+            x = x + step
 
     def stop_motion(self, reason: str) -> None:
         self.arm.stop(reason)

@@ -42,7 +42,7 @@ def test_search_converges_to_the_edge_within_1cm(columns, tmp_path, vtbt_harness
     assert res.status == "SUCCESS", res.reason
     x = np.asarray(res.outputs["x_grasp"])
     assert abs(x[0] - edge) <= 0.01, (x[0], edge)
-    assert res.outputs["probes"] == 1 + int(np.ceil(np.log2(0.08 / 0.01)))  # x_right check + halvings
+    assert res.outputs["probes"] == 2 + int(np.ceil(np.log2(0.08 / 0.01)))  # x_right check + halvings + confirming x_grasp
     assert 0.9 < res.outputs["threshold"] < 0.97  # empty-pad images differ only by sensor noise, less the margin
 
 
@@ -51,3 +51,14 @@ def test_a_range_without_cloth_fails_clearly(tmp_path, vtbt_harness):
     res = vtbt_harness.run_skill("tactile_binary_search_grasp", robot=str(tmp_path),
                                  inputs={"x_left": [edge - 0.06, 0, 0.42], "x_right": [edge - 0.03, 0, 0.42]})
     assert res.status == "FAILURE" and "holds no cloth" in res.reason
+
+
+def test_retreating_between_probes_finds_the_same_edge(tmp_path, vtbt_harness):
+    """With ``retreat`` each probe starts from x_left (as on the hanging shirt); same edge, same probes."""
+    edge = cloth_setup(tmp_path, 13)
+    res = vtbt_harness.run_skill("tactile_binary_search_grasp", robot=str(tmp_path), params={"retreat": True},
+                                 inputs={"x_left": [edge - 0.05, 0.0, 0.42], "x_right": [edge + 0.03, 0.0, 0.42]},
+                                 max_time_s=200)
+    assert res.status == "SUCCESS", res.reason
+    assert abs(res.outputs["x_grasp"][0] - edge) <= 0.01
+    assert res.outputs["probes"] == 2 + int(np.ceil(np.log2(0.08 / 0.01)))
