@@ -17,10 +17,6 @@ from __future__ import annotations
 import argparse
 import copy
 import json
-import os
-import subprocess
-import sys
-import tempfile
 import time
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
@@ -31,7 +27,7 @@ import numpy as np
 from vtbt.commands import register_command
 from vtbt.errors import VtbtError
 
-from .collect import TREE
+from .collect import TREE, run_tree, search_line_moved, write_atomic
 from .demo import resolve
 
 SHIRTS = ["medium", "soft_small", "soft_large", "stiff_small", "stiff_large"]
@@ -58,33 +54,27 @@ def _find(node: Any, name: str) -> dict | None:
     return None
 
 
-def tree_for(doc: dict, method: str, search_dz: float) -> dict:
-    """The task tree with the enclosing method chosen and the search line moved by ``search_dz``."""
-    doc = copy.deepcopy(doc)
+def walk_node(doc: dict) -> dict:
+    """The tree's enclosing motion: the skill node named ``walk``."""
     walk = _find(doc["root"], "walk")
     if walk is None:
         raise VtbtError(f"{TREE}: no skill node named 'walk' (the enclosing motion)")
-    walk.setdefault("params", {})["method"] = method
-    bb = doc.setdefault("blackboard", {})
-    for k in ("ready", "search_left", "search_right", "wide_left", "wide_right"):
-        if k in bb:
-            bb[k] = [bb[k][0], bb[k][1], round(bb[k][2] + search_dz, 4)]
+    return walk
+
+
+def tree_for(doc: dict, method: str, search_dz: float) -> dict:
+    """The task tree with the enclosing method chosen and the search line moved by ``search_dz``."""
+    doc = copy.deepcopy(doc)
+    walk_node(doc).setdefault("params", {})["method"] = method
+    doc["blackboard"] = search_line_moved(doc.get("blackboard", {}), lambda z: round(z + search_dz, 4))
     return doc
 
 
 def run_one(doc: dict, robot: str, seed: int, max_time_s: float = 400.0) -> dict[str, Any]:
-    import yaml
-
-    with tempfile.TemporaryDirectory(prefix="vtbt-bench-") as d:
-        path, out = os.path.join(d, "tree.yaml"), os.path.join(d, "outputs.json")
-        Path(path).write_text(yaml.safe_dump(doc, sort_keys=False))
-        cmd = [sys.executable, "-m", "vtbt.cli", "run", path, "--robot", robot, "--seed", str(seed),
-               "--max-time", str(max_time_s), "--outputs", out]
-        t0 = time.perf_counter()
-        p = subprocess.run(cmd, capture_output=True, text=True)
-        bb = json.loads(Path(out).read_text()) if os.path.exists(out) else {}
-    said = (p.stdout + p.stderr).strip().splitlines()
-    return {"success": p.returncode == 0, "rc": p.returncode, "wall_s": time.perf_counter() - t0,
+    t0 = time.perf_counter()
+    rc, bb, said_text = run_tree(doc, robot, seed, max_time_s)
+    said = said_text.splitlines()
+    return {"success": rc == 0, "rc": rc, "wall_s": time.perf_counter() - t0,
             "margin_m": bb.get("margin_m"), "peak_force_px": bb.get("peak_force_px"),
             "forces": bb.get("forces", []), "trajectory": bb.get("trajectory", []),
             "x_grasp": bb.get("x_grasp"), "verdict": said[-1] if said else ""}
@@ -151,18 +141,14 @@ def _figure(path: Path, shirt: str, F_d: np.ndarray, runs: dict) -> None:
     ax.set_title(f"{shirt}: force profiles (cf. the paper's Fig. 10)")
     ax.legend(fontsize=8)
     fig.tight_layout()
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name + ".", suffix=".png")
-    os.close(fd)
-    fig.savefig(tmp, dpi=120)
-    plt.close(fig)
-    os.replace(tmp, path)
+    try:
+        write_atomic(path, lambda tmp: fig.savefig(tmp, dpi=120))
+    finally:
+        plt.close(fig)
 
 
 def _write(path: Path, text: str) -> None:
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name + ".")
-    with os.fdopen(fd, "w") as f:
-        f.write(text)
-    os.replace(tmp, path)
+    write_atomic(path, lambda tmp: Path(tmp).write_text(text))
 
 
 @register_command("bench", "hanging", "Table I and Fig. 10 of the T-shirt paper: proposed vs fixed-position on five shirts")
@@ -178,9 +164,7 @@ def bench_hanging(argv: list[str]) -> int:
     ap.add_argument("--out", default="bench/hanging", help="folder for results.json, table1.txt, fig10_*.png")
     ns = ap.parse_args(argv)
     doc = yaml.safe_load(resolve(TREE).read_text())
-    walk = _find(doc["root"], "walk")
-    if walk is None:
-        raise VtbtError(f"{TREE}: no skill node named 'walk'")
+    walk = walk_node(doc)
     demo, field = walk["params"]["demo"], walk["params"]["field"]
     limit = float(walk["params"].get("force_limit_px", 10.0))
     resolve(demo), resolve(field)  # fail now, not after an hour of runs

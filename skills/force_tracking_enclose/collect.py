@@ -18,7 +18,7 @@ import shlex
 import sys
 import tempfile
 from pathlib import Path
-from typing import Any
+from typing import Any, Callable
 
 import numpy as np
 
@@ -46,12 +46,19 @@ def _grasp_part(search_z: float | None) -> tuple[dict[str, Any], list[dict[str, 
         raise VtbtError(f"{TREE}: no top-level step named '{GRASPED}' to collect after")
     bb = dict(doc.get("blackboard", {}))
     if search_z is not None:
-        for k in ("ready", "search_left", "search_right", "wide_left", "wide_right"):
-            bb[k] = [bb[k][0], bb[k][1], float(search_z)]
+        bb = search_line_moved(bb, lambda z: float(search_z))
     return bb, steps[: names.index(GRASPED) + 1]
 
 
-def _run(doc: dict[str, Any], robot: str, seed: int, max_time_s: float) -> tuple[int, dict[str, Any], str]:
+SEARCH_LINE = ("ready", "search_left", "search_right", "wide_left", "wide_right")  # the tree's search-line poses
+
+
+def search_line_moved(bb: dict[str, Any], height: Any) -> dict[str, Any]:
+    """The tree's blackboard with each search-line pose (and the ready pose) at ``height(z)``."""
+    return {**bb, **{k: [bb[k][0], bb[k][1], height(bb[k][2])] for k in SEARCH_LINE if k in bb}}
+
+
+def run_tree(doc: dict[str, Any], robot: str, seed: int, max_time_s: float) -> tuple[int, dict[str, Any], str]:
     """Run the collection tree as ``vtbt run`` does (a skill package never drives a backend itself):
     (exit status, the tree's blackboard, what vtbt printed)."""
     import subprocess
@@ -68,16 +75,24 @@ def _run(doc: dict[str, Any], robot: str, seed: int, max_time_s: float) -> tuple
         return p.returncode, bb, (p.stdout + p.stderr).strip()
 
 
+def write_atomic(path: Path, write: Callable[[str], None]) -> None:
+    """``write(tmp)`` fills a file beside ``path`` that then replaces it: never a half-written output."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name + ".", suffix=path.suffix)
+    os.close(fd)
+    try:
+        write(tmp)
+        os.chmod(tmp, 0o644)
+        os.replace(tmp, path)
+    except BaseException:
+        os.unlink(tmp)
+        raise
+
+
 def _save(out: str, arrays: dict[str, np.ndarray], meta: dict[str, Any]) -> None:
-    p = Path(out)
-    p.parent.mkdir(parents=True, exist_ok=True)
     buf = io.BytesIO()
     np.savez(buf, **arrays, meta=np.array(json.dumps(meta)))
-    fd, tmp = tempfile.mkstemp(dir=p.parent, prefix=p.name + ".")
-    with os.fdopen(fd, "wb") as f:
-        f.write(buf.getvalue())
-    os.chmod(tmp, 0o644)
-    os.replace(tmp, p)  # never a half-written dataset
+    write_atomic(Path(out), lambda tmp: Path(tmp).write_bytes(buf.getvalue()))
 
 
 def _common(ap: argparse.ArgumentParser) -> None:
@@ -108,7 +123,7 @@ def collect_demo(argv: list[str]) -> int:
         {"skill": "wait", "name": "settle", "params": {"duration_s": 2.0}},
         {"skill": "verify_hanging", "name": "hangs"},
     ]
-    rc, bb, said = _run({"tree": "collect_tshirt_demo", "blackboard": bb0, "root": {"sequence": steps}},
+    rc, bb, said = run_tree({"tree": "collect_tshirt_demo", "blackboard": bb0, "root": {"sequence": steps}},
                         ns.robot, ns.seed, 300.0)
     if rc != 0:
         print(f"vtbt collect tshirt-demo: the taught path did not hang the shirt; nothing written\n{said}",
@@ -141,7 +156,7 @@ def collect_field(argv: list[str]) -> int:
          "inputs": {"x_grasp": "{x_grasp}"}, "outputs": {"X": "{X}", "F": "{F}"}},
         {"skill": "open_gripper", "name": "release"},
     ]
-    rc, bb, said = _run({"tree": "collect_tshirt_field", "blackboard": bb0, "root": {"sequence": steps}},
+    rc, bb, said = run_tree({"tree": "collect_tshirt_field", "blackboard": bb0, "root": {"sequence": steps}},
                         ns.robot, ns.seed, 3600.0)
     if rc != 0:
         raise VtbtError(f"the sweep did not finish; nothing written\n{said}")

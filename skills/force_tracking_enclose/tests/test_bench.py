@@ -4,29 +4,16 @@ from __future__ import annotations
 
 import yaml
 
-from skills.force_tracking_enclose.bench import _table, tree_for
+from skills.force_tracking_enclose.bench import _table, tree_for, walk_node
 from skills.force_tracking_enclose.collect import TREE
 from skills.force_tracking_enclose.demo import resolve
-
-
-def _walk(node):
-    if isinstance(node, dict):
-        if node.get("name") == "walk":
-            return node
-        node = list(node.values())
-    if isinstance(node, list):
-        for c in node:
-            hit = _walk(c)
-            if hit is not None:
-                return hit
-    return None
 
 
 def test_the_bench_tree_is_the_task_tree_with_the_method_and_the_search_height_changed():
     doc = yaml.safe_load(resolve(TREE).read_text())
     out = tree_for(doc, "fixed", -0.015)
-    assert _walk(out["root"])["params"]["method"] == "fixed"
-    assert _walk(doc["root"])["params"]["method"] == "tracking"  # the shipped tree is untouched
+    assert walk_node(out)["params"]["method"] == "fixed"
+    assert walk_node(doc)["params"]["method"] == "tracking"  # the shipped tree is untouched
     for k in ("ready", "search_left", "search_right", "wide_left", "wide_right"):
         a, b = doc["blackboard"][k], out["blackboard"][k]
         assert a[:2] == b[:2] and abs(b[2] - (a[2] - 0.015)) < 1e-9

@@ -208,10 +208,7 @@ class MujocoBackend(Backend):
         mujoco.mj_setState(self.model, self.data, state, mujoco.mjtState.mjSTATE_INTEGRATION)
         mujoco.mj_forward(self.model, self.data)
         for c in self.controllers:  # hold where the restored state is, not where we were
-            if hasattr(c, "ctrl"):
-                c.ctrl.reset()
-            elif hasattr(c, "reset"):
-                c.reset()
+            c.reset()
 
     def close(self) -> None:
         if self.robot is not None:

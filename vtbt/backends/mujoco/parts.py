@@ -55,6 +55,10 @@ class MujocoArm:
         self.t = 0.0
 
     # -- control loop side ----------------------------------------------------------------------
+    def reset(self) -> None:
+        """Hold where the arm is now (after the physics state was restored)."""
+        self.ctrl.reset()
+
     def control(self, t: float) -> None:
         d = self.data
         self.t = t
@@ -120,6 +124,10 @@ class MujocoGripper:
         self.act = np.array(_ids(model, mujoco.mjtObj.mjOBJ_ACTUATOR, [prefix + a for a in cfg.actuators], "actuator"))
         self.ctrl = GripperController(cfg)
         self.dt = model.opt.timestep
+
+    def reset(self) -> None:
+        """Hold where the fingers are now (after the physics state was restored)."""
+        self.ctrl.reset()
 
     def control(self, t: float) -> None:
         d = self.data
