@@ -93,3 +93,12 @@ def test_run_writes_the_trees_outputs(tmp_path):
     assert p.returncode == 0, p.stderr
     got = json.loads(out.read_text())
     assert got["n"] == 1 and got["m"] == 2
+
+
+def test_runs_started_in_the_same_second_get_their_own_log_folders(tmp_path):
+    from vtbt.cli import _fresh_log_dir
+
+    base = str(tmp_path / "runs" / "tree-20261217-030433")
+    dirs = [_fresh_log_dir(base) for _ in range(3)]
+    assert dirs == [base, base + "-2", base + "-3"]
+    assert all(Path(d).is_dir() for d in dirs)

@@ -2,8 +2,8 @@ tree: hang_tshirt
 description: >
   The T-shirt paper's pipeline (Sec. III): the hanger's right half is inside the shirt and its
   other end is free; the shirt's left half hangs below it. Find the shirt's edge on a search line
-  by touch (Algorithm 1, retried once from a wider range), grasp it (search and grasp once more
-  if the pads feel no shirt), walk the enclosing trajectory
+  by touch (Algorithm 1, retried once from a wider range) and keep the confirming probe, 1.5 cm
+  inside the edge, closed as the grasp (search once more if the pads feel no shirt), walk the enclosing trajectory
   tracking the demonstration's shear (Algorithm 2; the force limit stops it and releases the shirt
   safely), release, draw the fingers out and check from the scene that the shirt hangs on both
   hanger arms.
@@ -33,24 +33,17 @@ root:
               - name: search
                 timeout:
                   skill: tactile_binary_search_grasp
-                  params: {close_width_m: 0.0008, force_n: 10.0, retreat: true}
+                  params: {close_width_m: 0.0008, force_n: 10.0, retreat: true, verify_right: false, hold: true, grasp_offset_m: 0.015}
                   inputs: {x_left: "{search_left}", x_right: "{search_right}", rpy_deg: "{tool}"}
                   outputs: {x_grasp: "{x_grasp}", probes: "{probes}"}
                 seconds: 90
               - name: search_again_wider
                 timeout:
                   skill: tactile_binary_search_grasp
-                  params: {close_width_m: 0.0008, force_n: 10.0, retreat: true}
+                  params: {close_width_m: 0.0008, force_n: 10.0, retreat: true, verify_right: false, hold: true, grasp_offset_m: 0.015}
                   inputs: {x_left: "{wide_left}", x_right: "{wide_right}", rpy_deg: "{tool}"}
                   outputs: {x_grasp: "{x_grasp}", probes: "{probes}"}
                 seconds: 90
-          - skill: move_to_pose
-            name: to_grasp
-            params: {linear: true, speed_m_s: 0.05}
-            inputs: {position: "{x_grasp}", rpy_deg: "{tool}", offset: [0.015, 0.0, 0.0]}  # the 18.6 mm pad over cloth, not half off the edge
-          - skill: close_gripper
-            name: grasp
-            params: {force_n: 10.0, expect_object: false}
           - name: felt_or_reopen
             fallback:
               - skill: cloth_held
@@ -79,13 +72,14 @@ root:
                   field: skills/force_tracking_enclose/data/field_medium.pt
                   rpy_deg: [0.0, 90.0, 0.0]
                   force_limit_px: 12.0
+                  timeout_s: 300.0
                 inputs: {x_grasp: "{x_grasp}"}
                 outputs: {peak_force_px: "{peak_force_px}", trajectory: "{trajectory}", forces: "{forces}", x_end: "{x_end}"}
               - skill: collar_margin
                 name: margin
                 outputs: {margin_m: "{margin_m}"}
             success: one
-          seconds: 150
+          seconds: 330
         - name: safe_abort
           sequence:
             - skill: open_gripper

@@ -95,7 +95,7 @@ def cmd_run(ns: argparse.Namespace) -> int:
     if robot and ns.backend != "replay":
         opts["robot"] = robot
     backend = make_backend(ns.backend, **opts)
-    log_dir = ns.record or os.path.join("runs", f"{tree.name}-{time.strftime('%Y%m%d-%H%M%S')}")
+    log_dir = ns.record or _fresh_log_dir(os.path.join("runs", f"{tree.name}-{time.strftime('%Y%m%d-%H%M%S')}"))
     res = run(tree, backend, rate_hz=ns.rate, max_time_s=ns.max_time, seed=ns.seed, log_dir=log_dir, blackboard=sets,
               record=bool(ns.record))
     line = f"{res.status}: '{tree.name}' after {res.ticks} ticks, {res.sim_s:.3f} s robot time ({res.wall_s:.2f} s wall)"
@@ -108,6 +108,20 @@ def cmd_run(ns: argparse.Namespace) -> int:
     if ns.outputs:
         _write_outputs(ns.outputs, res.outputs)
     return res.exit_code
+
+
+def _fresh_log_dir(base: str) -> str:
+    """``base``, or ``base-2``, ``base-3``...: the first that this process creates itself, so two runs
+    started in the same second (a benchmark's parallel jobs) never share one event log."""
+    os.makedirs(os.path.dirname(base) or ".", exist_ok=True)
+    for k in range(1, 1000):
+        path = base if k == 1 else f"{base}-{k}"
+        try:
+            os.mkdir(path)
+            return path
+        except FileExistsError:
+            continue
+    raise VtbtError(f"{base}: no free run folder name")
 
 
 def _write_outputs(path: str, outputs: dict[str, Any]) -> None:

@@ -39,6 +39,10 @@ def plane_force(frame: Any) -> np.ndarray:
     return np.asarray(frame.marker_disp_px, float).mean(axis=0)
 
 
+class ForceLimit(VtbtError):
+    """The shear passed the configured limit: the arm was stopped."""
+
+
 @register_skill("force_tracking_enclose")
 class ForceTrackingEnclose(StepwiseSkill):
     """Walk the enclosing trajectory from ``x_grasp`` while reading the pad's shear.
@@ -114,7 +118,7 @@ class ForceTrackingEnclose(StepwiseSkill):
         self.peak = max(self.peak, mag)
         if mag > self.p["force_limit_px"]:
             self.arm.stop("force limit")
-            raise VtbtError(f"shear {mag:.2f} px over the limit {self.p['force_limit_px']:g} px: stopped")
+            raise ForceLimit(f"shear {mag:.2f} px over the limit {self.p['force_limit_px']:g} px: stopped")
 
     def _record(self, x: np.ndarray) -> None:
         self.visited.append([float(v) for v in self._world(x)[[0, 2]]])

@@ -10,12 +10,17 @@ height). Per-step compute of the tracking update (Eq. 3 + Eq. 4) is timed in thi
 shipped field and demonstration.
 
 Writes ``results.json`` (every run), ``table1.txt`` and ``fig10_<shirt>.png`` under ``--out``.
+Each finished run is also kept in ``--out/runs/`` under a key of everything it depends on (the
+tree, the shirt's setup and scene, the demonstration, the field, the seed and search height), so
+an interrupted benchmark - a full one is hours of simulation - resumes where it stopped and a
+changed input reruns only what it touches.
 """
 
 from __future__ import annotations
 
 import argparse
 import copy
+import hashlib
 import json
 import time
 from concurrent.futures import ThreadPoolExecutor
@@ -78,6 +83,34 @@ def run_one(doc: dict, robot: str, seed: int, max_time_s: float = 400.0) -> dict
             "margin_m": bb.get("margin_m"), "peak_force_px": bb.get("peak_force_px"),
             "forces": bb.get("forces", []), "trajectory": bb.get("trajectory", []),
             "x_grasp": bb.get("x_grasp"), "verdict": said[-1] if said else ""}
+
+
+def run_key(tree: dict, setup: str, files: list[str], seed: int) -> str:
+    """Digest of everything one run's outcome depends on."""
+    import yaml
+
+    h = hashlib.sha256(yaml.safe_dump(tree, sort_keys=True).encode())
+    setup_path = resolve(setup)
+    scene = yaml.safe_load(setup_path.read_text()).get("scene", "")
+    for f in [str(setup_path), str(setup_path.parent / scene) if scene else "", *files]:
+        if f:
+            h.update(resolve(f).read_bytes())
+    h.update(str(seed).encode())
+    return h.hexdigest()[:16]
+
+
+def cached_run(folder: Path, name: str, key: str, run: Any) -> dict[str, Any]:
+    """``run()``'s result, or the one kept in ``folder/name.json`` under the same key."""
+    path = folder / f"{name}.json"
+    try:
+        kept = json.loads(path.read_text())
+        if kept.get("key") == key:
+            return kept["result"]
+    except (OSError, ValueError, KeyError, AttributeError):
+        pass
+    r = run()
+    write_atomic(path, lambda tmp: Path(tmp).write_text(json.dumps({"key": key, "result": r})))
+    return r
 
 
 def step_compute_ms(demo: str, field: str, n: int = 200) -> dict[str, float]:
@@ -182,8 +215,14 @@ def bench_hanging(argv: list[str]) -> int:
             for m, method in METHODS.items():
                 jobs.append((s, m, k, dz, tree_for(doc, method, dz)))
     results: dict[str, dict[str, list]] = {s: {m: [None] * ns.runs for m in METHODS} for s in ns.shirts}
+    kept = out / "runs"
+
+    def job(s: str, m: str, k: int, tree: dict) -> dict[str, Any]:
+        key = run_key(tree, _setup(s), [demo, field], k)
+        return cached_run(kept, f"{s}_{m}_{k}", key, lambda: run_one(tree, _setup(s), k))
+
     with ThreadPoolExecutor(max_workers=max(1, ns.jobs)) as pool, tqdm(total=len(jobs), desc="hanging runs") as bar:
-        futures = {pool.submit(run_one, tree, _setup(s), k): (s, m, k, dz) for s, m, k, dz, tree in jobs}
+        futures = {pool.submit(job, s, m, k, tree): (s, m, k, dz) for s, m, k, dz, tree in jobs}
         for fut in futures:
             s, m, k, dz = futures[fut]
             r = fut.result()

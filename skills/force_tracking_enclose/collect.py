@@ -31,10 +31,11 @@ TOOL = [0.0, 90.0, 0.0]
 GRASPED = "find_and_grasp"  # the tree's step that ends with the shirt held
 
 
-def _grasp_part(search_z: float | None) -> tuple[dict[str, Any], list[dict[str, Any]]]:
+def _grasp_part(search_z: float | None) -> tuple[dict[str, Any], list[dict[str, Any]], dict[str, Any]]:
     """The hanging tree's own first steps, up to the felt grasp (``find_and_grasp``; its blackboard
-    too), so that the demonstration and D start from the grasp the task itself makes; ``search_z``
-    moves the search line (and the ready pose) to another height."""
+    and tick rate too: the cloth is chaotic enough that another tick rate gives another grasp), so
+    that the demonstration and D start from the grasp the task itself makes; ``search_z`` moves
+    the search line (and the ready pose) to another height."""
     import yaml
 
     from .demo import resolve
@@ -47,7 +48,8 @@ def _grasp_part(search_z: float | None) -> tuple[dict[str, Any], list[dict[str, 
     bb = dict(doc.get("blackboard", {}))
     if search_z is not None:
         bb = search_line_moved(bb, lambda z: float(search_z))
-    return bb, steps[: names.index(GRASPED) + 1]
+    tick = {"tick_hz": doc["tick_hz"]} if "tick_hz" in doc else {}
+    return bb, steps[: names.index(GRASPED) + 1], tick
 
 
 SEARCH_LINE = ("ready", "search_left", "search_right", "wide_left", "wide_right")  # the tree's search-line poses
@@ -97,7 +99,7 @@ def _save(out: str, arrays: dict[str, np.ndarray], meta: dict[str, Any]) -> None
 
 def _common(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--robot", default=STATION, help="the hanging station setup (default: the medium shirt)")
-    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--seed", type=int, default=1, help="the episode (default 1: the one the shipped data come from)")
     ap.add_argument("--search-z", type=float, default=None, help="height of the grasp search line (m; default: the tree's)")
 
 
@@ -111,10 +113,10 @@ def collect_demo(argv: list[str]) -> int:
     ap.add_argument("--out", default="skills/force_tracking_enclose/data/demo_medium.npz")
     ns = ap.parse_args(argv)
     X_d = load_path(ns.path)
-    bb0, steps = _grasp_part(ns.search_z)
+    bb0, steps, tick = _grasp_part(ns.search_z)
     steps = steps + [
         {"skill": "force_tracking_enclose", "name": "walk_taught_path",
-         "params": {"method": "fixed", "demo": ns.path, "force_limit_px": 14.0, "rpy_deg": TOOL},
+         "params": {"method": "fixed", "demo": ns.path, "force_limit_px": 14.0, "rpy_deg": TOOL, "timeout_s": 400.0},
          "inputs": {"x_grasp": "{x_grasp}"},
          "outputs": {"forces": "{forces}", "trajectory": "{trajectory}", "x_end": "{x_end}"}},
         {"skill": "open_gripper", "name": "release"},
@@ -123,8 +125,8 @@ def collect_demo(argv: list[str]) -> int:
         {"skill": "wait", "name": "settle", "params": {"duration_s": 2.0}},
         {"skill": "verify_hanging", "name": "hangs"},
     ]
-    rc, bb, said = run_tree({"tree": "collect_tshirt_demo", "blackboard": bb0, "root": {"sequence": steps}},
-                        ns.robot, ns.seed, 300.0)
+    rc, bb, said = run_tree({"tree": "collect_tshirt_demo", **tick, "blackboard": bb0, "root": {"sequence": steps}},
+                        ns.robot, ns.seed, 700.0)
     if rc != 0:
         print(f"vtbt collect tshirt-demo: the taught path did not hang the shirt; nothing written\n{said}",
               file=sys.stderr)
@@ -142,21 +144,22 @@ def collect_field(argv: list[str]) -> int:
     ap = argparse.ArgumentParser(prog="vtbt collect tshirt-field")
     _common(ap)
     ap.add_argument("--step", type=float, default=0.01, help="grid spacing (m; the paper: 1 cm)")
-    ap.add_argument("--left", type=float, default=0.22, help="how far left the grid may reach (m)")
+    ap.add_argument("--left", type=float, default=0.34, help="how far left the grid may reach (m)")
     ap.add_argument("--top-z", type=float, default=0.63, help="upper boundary: the hanger's bottom (m)")
     ap.add_argument("--clear-x", type=float, default=0.48, help="left of this x (past the free tip) rows rise higher (m)")
-    ap.add_argument("--free-top-z", type=float, default=0.72, help="upper boundary past the tip (m)")
+    ap.add_argument("--free-top-z", type=float, default=0.77, help="upper boundary past the tip (m)")
     ap.add_argument("--out", default="skills/force_tracking_enclose/data/field_medium_D.npz")
     ns = ap.parse_args(argv)
-    bb0, steps = _grasp_part(ns.search_z)
+    bb0, steps, tick = _grasp_part(ns.search_z)
     steps = steps + [
         {"skill": "tactile_field_scan", "name": "sweep_grid",
          "params": {"step_m": ns.step, "left_m": ns.left, "below_m": 0.02, "top_z_m": ns.top_z, "rpy_deg": TOOL,
-                    "clear_x_m": ns.clear_x, "free_top_z_m": ns.free_top_z},
+                    "clear_x_m": ns.clear_x, "free_top_z_m": ns.free_top_z, "timeout_s": 3400.0,
+                    "force_limit_px": 14.5},  # rows end at stop_px; a jump to the pad's saturation (14 px) ends one too
          "inputs": {"x_grasp": "{x_grasp}"}, "outputs": {"X": "{X}", "F": "{F}"}},
         {"skill": "open_gripper", "name": "release"},
     ]
-    rc, bb, said = run_tree({"tree": "collect_tshirt_field", "blackboard": bb0, "root": {"sequence": steps}},
+    rc, bb, said = run_tree({"tree": "collect_tshirt_field", **tick, "blackboard": bb0, "root": {"sequence": steps}},
                         ns.robot, ns.seed, 3600.0)
     if rc != 0:
         raise VtbtError(f"the sweep did not finish; nothing written\n{said}")

@@ -3,7 +3,8 @@
 The region starts at the grasp point and extends leftwards until the shear reaches the sensor's
 limit; its lower boundary is 2 cm below the grasp, its upper boundary the hanger - and past the
 hanger's free tip (left of ``clear_x_m``), where the enclosing motion lifts the collar over the
-tip, up to ``free_top_z_m``. The gripper,
+tip, up to ``free_top_z_m``. A point the arm cannot reach (held back by the taut shirt or the
+hanger) ends its row as the sensor's limit does. The gripper,
 holding the shirt, sweeps the grid row by row (serpentine, so each move is one grid step) and a row
 ends early where the shear passes ``stop_px``.
 """
@@ -17,7 +18,9 @@ import numpy as np
 from vtbt.bt.ports import Param, Port
 from vtbt.bt.registry import register_skill
 
-from .behaviour import ForceTrackingEnclose
+from vtbt.errors import VtbtError
+
+from .behaviour import ForceLimit, ForceTrackingEnclose
 
 
 @register_skill("tactile_field_scan")
@@ -60,6 +63,7 @@ class TactileFieldScan(ForceTrackingEnclose):
         rows = np.arange(-self.p["below_m"], top - self.origin[2] + 1e-9, h)
         self.X: list[list[float]] = []
         self.Fs: list[list[float]] = []
+        self.blocked: list[list] = []
         reach = nx
         for r, dz in enumerate(rows):
             first = 0  # above the hanger only the columns past its free tip
@@ -70,7 +74,16 @@ class TactileFieldScan(ForceTrackingEnclose):
             cols = range(first, reach + 1) if r % 2 == 0 else range(reach, first - 1, -1)
             for i in cols:
                 x = np.array([-i * h, dz])
-                yield from self._go(x)
+                try:
+                    yield from self._go(x)
+                except ForceLimit:
+                    raise
+                except VtbtError as e:  # the arm could not get there (the taut shirt, the hanger): the region ends
+                    self.blocked.append([float(v) for v in x] + [str(e)])
+                    if r % 2 == 0:
+                        reach = max(first, i - 1)
+                        break
+                    continue
                 self.X.append([float(v) for v in x])
                 self.Fs.append([float(v) for v in self.F])
                 if r % 2 == 0 and np.linalg.norm(self.F) > self.p["stop_px"]:

@@ -16,6 +16,12 @@ them (4 cm per 4 cm on the simulated station), while one the fingers have left h
 towards ``x_right`` by the interval while empty), because on a hanging shirt each pinch draws the
 edge a little along with the fingers and it may swing back after the last probe.
 
+``hold`` (off by default) makes that confirming probe the grasp: it is made ``grasp_offset_m``
+further towards ``x_right`` (so the pad lies on cloth, not half off the edge) and, once it holds
+cloth, the fingers stay closed. On the simulated station every release and re-approach moves the
+hanging shirt, so a separate grasp after the search would close on a shirt that is no longer
+where it was felt.
+
 One deviation, a ``margin`` (default 0.005) subtracted from the threshold: when the empty-pad
 images differ only by independent sensor noise, ``min`` of two noise samples still lies above a
 third about one time in three, so an empty probe would read as cloth that often. Empty-vs-empty
@@ -43,7 +49,7 @@ class TactileBinarySearchGrasp(StepwiseSkill):
     closing the gripper and comparing tactile images by SSIM (T-shirt paper, Algorithm 1).
 
     SUCCESS with ``x_grasp`` once the interval is below ``interval_m`` (the gripper is left open
-    at the last probe); FAILURE if a motion fails, or if the search ends with no probe ever
+    at the last probe, or closed on the shirt with ``hold``); FAILURE if a motion fails, or if the search ends with no probe ever
     holding cloth when ``verify_right`` is set and ``x_right`` itself senses none.
     """
 
@@ -65,6 +71,9 @@ class TactileBinarySearchGrasp(StepwiseSkill):
         "retreat": Param("bool", False, "after each probe go back to x_left before the next, so that each probe finds "
                          "the shirt hanging free (open fingers drag a hanging shirt along)"),
         "confirm": Param("bool", True, "probe x_grasp again at the end, stepping towards x_right while it holds no cloth"),
+        "hold": Param("bool", False, "keep the confirming probe closed as the grasp (implies confirm)"),
+        "grasp_offset_m": Param("float", 0.0, "hold: the confirming probe this much further towards x_right",
+                                range=(0.0, 0.1)),
         "timeout_s": Param("float", 120.0, "FAILURE if the search takes longer", range=(0.0, None)),
     }
     inputs = {
@@ -135,22 +144,37 @@ class TactileBinarySearchGrasp(StepwiseSkill):
             else:
                 xr = mid
             yield from self._release()  # line 14
-        if self.p["confirm"]:
+        if self.p["confirm"] or self.p["hold"]:
             xr, probes = yield from self._confirm(xr, T_w, threshold, probes)
         self.write("x_grasp", xr)  # line 16
         self.write("probes", probes)
 
     def _confirm(self, x: np.ndarray, T_w: np.ndarray, threshold: float, probes: int) -> Iterator[Any]:
         """Probe x_grasp once more, stepping towards x_right by ``interval_m`` while it is empty: a
-        hanging shirt follows the fingers a little, and may have swung back after the last probe."""
+        hanging shirt follows the fingers a little, and may have swung back after the last probe.
+        With ``hold`` the probe is ``grasp_offset_m`` further in and the one that holds cloth stays
+        closed."""
         x0, x_end = np.asarray(self.read("x_left"), float), np.asarray(self.read("x_right"), float)
-        step = (x_end - x0) / max(float(np.linalg.norm(x_end - x0)), 1e-9) * self.p["interval_m"]
+        along = (x_end - x0) / max(float(np.linalg.norm(x_end - x0)), 1e-9)
+        step = along * self.p["interval_m"]
+        hold = self.p["hold"]
+        if hold:
+            x = x + along * self.p["grasp_offset_m"]
         w = self.p["close_width_m"]
         while True:
             yield from self._move(x)
             yield from self._close(w)
             probes += 1
             empty = ssim(self._image(), T_w) > threshold
+            if hold and not empty:
+                # a probe closes to a width, which squeezes thin cloth only lightly: now grip with the full force
+                st = self.grip.grasp(force_n=self.p["force_n"])
+                try:
+                    yield from self.wait(st)
+                except VtbtError:
+                    if not st.info.get("closed_empty"):  # closed right up on thin cloth: held all the same
+                        raise
+                return x, probes
             yield from self._release()
             if not empty:
                 return x, probes

@@ -29,3 +29,24 @@ def test_table_counts_successes_and_averages_margins_per_method():
     row = text.splitlines()[-1].split()
     assert row[:7] == ["medium", "2/2", "4.0", "cm", "1/2", "1.0", "cm"]
     assert "7.50 px (limit 12)" in text
+
+
+def test_a_kept_run_is_reused_only_under_the_same_key(tmp_path):
+    from skills.force_tracking_enclose.bench import cached_run, run_key
+
+    doc = yaml.safe_load(resolve(TREE).read_text())
+    setup = "robots/tshirt_hanging/setup.yaml"
+    key = run_key(doc, setup, [], 3)
+    assert key == run_key(doc, setup, [], 3)
+    assert key != run_key(doc, setup, [], 4)
+    assert key != run_key(tree_for(doc, "fixed", 0.0), setup, [], 3)
+    calls = []
+
+    def run(value):
+        calls.append(value)
+        return {"success": value}
+
+    assert cached_run(tmp_path, "medium_fixed_3", key, lambda: run(True)) == {"success": True}
+    assert cached_run(tmp_path, "medium_fixed_3", key, lambda: run(False)) == {"success": True}  # kept
+    assert cached_run(tmp_path, "medium_fixed_3", "other", lambda: run(False)) == {"success": False}  # rerun
+    assert calls == [True, False]

@@ -62,3 +62,20 @@ def test_retreating_between_probes_finds_the_same_edge(tmp_path, vtbt_harness):
     assert res.status == "SUCCESS", res.reason
     assert abs(res.outputs["x_grasp"][0] - edge) <= 0.01
     assert res.outputs["probes"] == 2 + int(np.ceil(np.log2(0.08 / 0.01)))
+
+
+def test_hold_ends_closed_on_the_cloth_past_the_edge(tmp_path, vtbt_harness):
+    """With ``hold`` the confirming probe, ``grasp_offset_m`` further in, is kept as the grasp: the
+    tree's next step feels the cloth in both pads without closing again."""
+    edge = cloth_setup(tmp_path, 13)
+    tree = {"tree": "search_and_hold", "root": {"sequence": [
+        {"skill": "tactile_binary_search_grasp", "name": "search",
+         "params": {"hold": True, "grasp_offset_m": 0.01},
+         "inputs": {"x_left": [edge - 0.05, 0.0, 0.42], "x_right": [edge + 0.03, 0.0, 0.42]},
+         "outputs": {"x_grasp": "{x_grasp}"}},
+        {"skill": "cloth_held", "name": "held", "params": {"pads": ["left_pad", "right_pad"], "hold_s": 0.3, "timeout_s": 0.5}},
+    ]}}
+    res = vtbt_harness.run_tree(tree, robot=str(tmp_path / "setup.yaml"), max_time_s=150)
+    assert res.status == "SUCCESS", res.reason
+    x = res.blackboard["/x_grasp"][0]
+    assert edge - 1e-6 <= x <= edge + 0.02 + 1e-6, (x, edge)  # the last cloth probe (within 1 cm of the edge) + 1 cm

@@ -79,7 +79,7 @@ class MujocoClothLock:
     given, a held lock lets go only once the pads are this much further apart than when it engaged
     (the gripper opened), so a cloth whose contacts flicker under load is not dropped;
     ``slip_force_n`` (unset): the pinch's friction limit - a held cloth pulling harder than this
-    slips out of the fingers (the lock lets go), as an overloaded grasp does; ``max_gap_m`` (unset):
+    along the pads' faces slips out of the fingers (the lock lets go), as an overloaded grasp does; ``max_gap_m`` (unset):
     no pinch while the pads' centres are further apart than this (open fingers inside a garment
     touch both its layers)."""
 
@@ -125,7 +125,10 @@ class MujocoClothLock:
         self.slipped = False
 
     def carried_n(self) -> float:
-        """Magnitude of the force the held patch pulls the finger with (its equalities' forces)."""
+        """The pull the held patch puts on the finger along the pads' faces (N): the load the
+        pinch's friction must bear. The equalities' force across the pads is left out - there they
+        also take up part of the squeeze (measured: ~9.7 N of a 10 N grip), which friction does not
+        have to hold."""
         d = self.data
         rows = d.efc_type[:d.nefc] == mujoco.mjtConstraint.mjCNSTR_EQUALITY
         total = np.zeros(3)
@@ -134,7 +137,9 @@ class MujocoClothLock:
                 f = d.efc_force[:d.nefc][rows & (d.efc_id[:d.nefc] == e)]
                 if f.size == 3:
                     total += f
-        return float(np.linalg.norm(total))
+        across = d.geom_xpos[self.pads[1]] - d.geom_xpos[self.pads[0]]
+        n = across / max(float(np.linalg.norm(across)), 1e-9)
+        return float(np.linalg.norm(total - (total @ n) * n))
 
     def _pinch(self) -> tuple[float, np.ndarray | None]:
         """(smaller pad normal force on this flex, mean contact point) over the current contacts."""
