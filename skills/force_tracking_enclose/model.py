@@ -191,9 +191,11 @@ class ForceTracker:
     """Algorithm 2, one waypoint at a time: ``next_waypoint(t, x_t, F_t)`` -> ``x_{t+1}``."""
 
     def __init__(self, No: TactileField, X_d: np.ndarray, F_d: np.ndarray, *, affine: bool = False,
-                 min_points: int = 6, min_force_n: float = 0.2, iters: int = 8):
+                 min_points: int = 6, min_force_n: float = 0.2, iters: int = 8, max_step_m: float = 0.01):
         self.No, self.X_d, self.F_d = No, np.asarray(X_d, float), np.asarray(F_d, float)
         self.affine, self.min_points, self.min_force_n, self.iters = affine, min_points, min_force_n, iters
+        self.max_step_m = max_step_m  # the shift may change this much per waypoint: a fit on the first few,
+        # nearly equal readings is ill-conditioned and once moved the arm 5+ cm in one step (saturating the pad)
         self.X_run: list[np.ndarray] = []
         self.F_run: list[np.ndarray] = []
         self.P_run: list[np.ndarray] = []  # N_o at each visited waypoint
@@ -220,6 +222,8 @@ class ForceTracker:
         self.A, self.b, self.active = fit_affine(self.No, np.array(self.X_run), np.array(self.F_run),
                                                  min_points=self.min_points, min_force_n=self.min_force_n,
                                                  nominal=np.array(self.P_run))
-        self.M, self.w, _, _ = shift_trajectory(self.No, self.A, self.b, self.X_d[t + 1:], self.F_d[t + 1:],
-                                                w0=self.w, affine=self.affine, iters=self.iters)
+        w_prev = self.w.copy()
+        self.M, w, _, _ = shift_trajectory(self.No, self.A, self.b, self.X_d[t + 1:], self.F_d[t + 1:],
+                                           w0=self.w, affine=self.affine, iters=self.iters)
+        self.w = w_prev + np.clip(w - w_prev, -self.max_step_m, self.max_step_m)
         return self.M @ self.X_d[t + 1] + self.w
