@@ -10,8 +10,8 @@ height). Per-step compute of the tracking update (Eq. 3 + Eq. 4) is timed in thi
 shipped field and demonstration.
 
 Writes ``results.json`` (every run), ``table1.txt`` and ``fig10_<shirt>.png`` under ``--out``.
-Each finished run is also kept in ``--out/runs/`` under a key of everything it depends on (the
-tree, the shirt's setup and scene, the demonstration, the field, the seed and search height), so
+Each finished run is also kept in ``--out/runs/`` under a key of its inputs (the tree with its
+search height, the station's and robot's files, the demonstration, the field, the seed), so
 an interrupted benchmark - a full one is hours of simulation - resumes where it stopped and a
 changed input reruns only what it touches.
 """
@@ -86,15 +86,19 @@ def run_one(doc: dict, robot: str, seed: int, max_time_s: float = 400.0) -> dict
 
 
 def run_key(tree: dict, setup: str, files: list[str], seed: int) -> str:
-    """Digest of everything one run's outcome depends on."""
+    """Digest of the inputs one run's outcome depends on: the tree, every file of the station's
+    folder (setups, scenes, episode, start states) and of each robot it mounts, ``files`` and the
+    seed. Code is not in it: after changing a skill or the backend, delete the kept runs."""
     import yaml
 
     h = hashlib.sha256(yaml.safe_dump(tree, sort_keys=True).encode())
     setup_path = resolve(setup)
-    scene = yaml.safe_load(setup_path.read_text()).get("scene", "")
-    for f in [str(setup_path), str(setup_path.parent / scene) if scene else "", *files]:
-        if f:
-            h.update(resolve(f).read_bytes())
+    robots = [setup_path.parent / r["robot"] for r in yaml.safe_load(setup_path.read_text()).get("robots", [])]
+    for folder in [setup_path.parent, *robots]:
+        for f in sorted(p for p in folder.resolve().rglob("*") if p.is_file()):
+            h.update(f.read_bytes())
+    for f in files:
+        h.update(resolve(f).read_bytes())
     h.update(str(seed).encode())
     return h.hexdigest()[:16]
 
@@ -218,8 +222,8 @@ def bench_hanging(argv: list[str]) -> int:
     kept = out / "runs"
 
     def job(s: str, m: str, k: int, tree: dict) -> dict[str, Any]:
-        key = run_key(tree, _setup(s), [demo, field], k)
-        return cached_run(kept, f"{s}_{m}_{k}", key, lambda: run_one(tree, _setup(s), k))
+        setup = _setup(s)
+        return cached_run(kept, f"{s}_{m}_{k}", run_key(tree, setup, [demo, field], k), lambda: run_one(tree, setup, k))
 
     with ThreadPoolExecutor(max_workers=max(1, ns.jobs)) as pool, tqdm(total=len(jobs), desc="hanging runs") as bar:
         futures = {pool.submit(job, s, m, k, tree): (s, m, k, dz) for s, m, k, dz, tree in jobs}

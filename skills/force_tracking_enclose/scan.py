@@ -17,7 +17,6 @@ import numpy as np
 
 from vtbt.bt.ports import Param, Port
 from vtbt.bt.registry import register_skill
-
 from vtbt.errors import VtbtError
 
 from .behaviour import ForceLimit, ForceTrackingEnclose
@@ -63,7 +62,6 @@ class TactileFieldScan(ForceTrackingEnclose):
         rows = np.arange(-self.p["below_m"], top - self.origin[2] + 1e-9, h)
         self.X: list[list[float]] = []
         self.Fs: list[list[float]] = []
-        self.blocked: list[list] = []
         reach = nx
         for r, dz in enumerate(rows):
             first = 0  # above the hanger only the columns past its free tip
@@ -78,8 +76,7 @@ class TactileFieldScan(ForceTrackingEnclose):
                     yield from self._go(x)
                 except ForceLimit:
                     raise
-                except VtbtError as e:  # the arm could not get there (the taut shirt, the hanger): the region ends
-                    self.blocked.append([float(v) for v in x] + [str(e)])
+                except VtbtError:  # the arm could not get there (the taut shirt, the hanger): the region ends
                     if r % 2 == 0:
                         reach = max(first, i - 1)
                         break
