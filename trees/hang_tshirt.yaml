@@ -72,6 +72,15 @@ root:
                   field: skills/force_tracking_enclose/data/field_medium.pt
                   rpy_deg: [0.0, 90.0, 0.0]
                   force_limit_px: 12.0
+                  # Algorithm 2 as the station needs it (the paper's defaults in vtbt skills force_tracking_enclose):
+                  min_force_px: 1.5        # the grasp alone reads ~0.8 px: only a rising shear is evidence for Eq. 3
+                  fit_informative_only: true
+                  prior_points: 2          # Eq. 3 leans towards the uncorrected field while readings are few
+                  forget: 0.7              # ... and follows a shirt that pulls harder on part of the path only
+                  horizon: 10              # Eq. 4 over the next 10 cm of path
+                  max_step_m: 0.02
+                  max_shift_m: 0.03        # D's walks are shifted +-3 cm: beyond, the field extrapolates
+                  above_px: 1.0            # move the path to pull less, never to pull more than the demonstration
                   timeout_s: 300.0
                 inputs: {x_grasp: "{x_grasp}"}
                 outputs: {peak_force_px: "{peak_force_px}", trajectory: "{trajectory}", forces: "{forces}", x_end: "{x_end}"}

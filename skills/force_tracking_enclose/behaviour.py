@@ -43,6 +43,18 @@ class ForceLimit(VtbtError):
     """The shear passed the configured limit: the arm was stopped."""
 
 
+def tracker_options(params: dict[str, Any]) -> dict[str, Any]:
+    """ForceTracker's keyword arguments from the skill's params (a tree node's, defaults filled in):
+    one mapping for the skill and for the benchmark that times it."""
+    def get(name: str) -> Any:
+        return params.get(name, ForceTrackingEnclose.params[name].default)
+
+    return {"affine": bool(get("affine")), "min_force_n": float(get("min_force_px")),
+            "informative_only": bool(get("fit_informative_only")), "prior_points": float(get("prior_points")),
+            "horizon": int(get("horizon")), "max_step_m": float(get("max_step_m")), "forget": float(get("forget")),
+            "max_shift_m": float(get("max_shift_m")), "above_px": None if float(get("above_px")) < 0 else float(get("above_px"))}
+
+
 @register_skill("force_tracking_enclose")
 class ForceTrackingEnclose(StepwiseSkill):
     """Walk the enclosing trajectory from ``x_grasp`` while reading the pad's shear.
@@ -58,7 +70,25 @@ class ForceTrackingEnclose(StepwiseSkill):
                         choices=("tracking", "fixed", "gradient")),
         "demo": Param("str", REQUIRED, "demonstration file (vtbt collect tshirt-demo): X_d, F_d"),
         "field": Param("str", "", "tactile field N_o (vtbt train tactile-field); tracking only"),
+        "offset_m": Param("vec2", [0.0, 0.0], "fixed: walk the trajectory shifted by this (dx, dz; m) - dataset D is "
+                          "collected along shifted copies of the demonstration"),
         "affine": Param("bool", False, "Eq. 4 with a full affine M instead of M = I"),
+        "min_force_px": Param("float", 0.2, "tracking: Eq. 3 starts once 6 readings exceed this (the paper: 0.2)",
+                              range=(0.0, None)),
+        "fit_informative_only": Param("bool", False, "tracking: Eq. 3 fits only the readings above min_force_px, and "
+                                      "the path is not shifted before there are 6 of them (the paper shifts it through "
+                                      "the uncorrected field meanwhile)"),
+        "prior_points": Param("float", 0.0, "tracking: ridge of Eq. 3 towards the uncorrected field, worth this many "
+                              "readings (0: the paper's plain least squares)", range=(0.0, None)),
+        "horizon": Param("int", 0, "tracking: Eq. 4 over this many next waypoints (0: all that remain, the paper)",
+                         range=(0, None)),
+        "max_step_m": Param("float", 0.01, "tracking: the most the shift may change per waypoint", range=(1e-4, 0.1)),
+        "max_shift_m": Param("float", 0.1, "tracking: the most the shift may reach in each axis (keep it where D "
+                             "has samples: beyond, the field extrapolates)", range=(1e-3, 0.5)),
+        "above_px": Param("float", -1.0, "tracking: if >= 0, Eq. 4 moves the path only where it would pull harder "
+                          "than the demonstration by more than this (px); -1: both ways, the paper", range=(-1.0, None)),
+        "forget": Param("float", 1.0, "tracking: Eq. 3 weighs each reading this much less per newer one (1: all "
+                        "alike, the paper)", range=(0.05, 1.0)),
         "rpy_deg": Param("vec3", [0.0, 0.0, 0.0], "tool orientation held through the motion"),
         "plane_y": Param("float", 0.0, "the hanger plane (world y, m): the walk draws the collar in it, so that its "
                          "two sides pass either side of the free tip", range=(None, None)),
@@ -118,6 +148,7 @@ class ForceTrackingEnclose(StepwiseSkill):
         self.peak = max(self.peak, mag)
         if mag > self.p["force_limit_px"]:
             self.arm.stop("force limit")
+            self._record(x)  # kept: where the limit was reached is what D most needs to know
             raise ForceLimit(f"shear {mag:.2f} px over the limit {self.p['force_limit_px']:g} px: stopped")
 
     def _record(self, x: np.ndarray) -> None:
@@ -128,8 +159,9 @@ class ForceTrackingEnclose(StepwiseSkill):
     def steps(self) -> Iterator[None]:
         self.origin = np.asarray(self.read("x_grasp"), float)
         method = self.p["method"]
-        tracker = ForceTracker(self.field, self.X_d, self.F_d, affine=self.p["affine"]) if method == "tracking" else None
-        x = self.X_d[0].copy()
+        tracker = ForceTracker(self.field, self.X_d, self.F_d, **tracker_options(self.p)) if method == "tracking" else None
+        offset = np.asarray(self.p["offset_m"], float) if method == "fixed" else np.zeros(2)
+        x = self.X_d[0] + offset
         w = np.zeros(2)
         for t in range(len(self.X_d)):
             yield from self._go(x)
@@ -137,7 +169,7 @@ class ForceTrackingEnclose(StepwiseSkill):
             if t + 1 == len(self.X_d):
                 break
             if method == "fixed":
-                x = self.X_d[t + 1].copy()
+                x = self.X_d[t + 1] + offset
             elif method == "tracking":
                 x = tracker.next_waypoint(t, x, self.F)
             else:

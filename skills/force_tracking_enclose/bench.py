@@ -117,8 +117,9 @@ def cached_run(folder: Path, name: str, key: str, run: Any) -> dict[str, Any]:
     return r
 
 
-def step_compute_ms(demo: str, field: str, n: int = 200) -> dict[str, float]:
-    """Median and p90 wall time of one ForceTracker update (Eq. 3 + Eq. 4) past the 6-point warm-up."""
+def step_compute_ms(demo: str, field: str, options: dict[str, Any] | None = None, n: int = 200) -> dict[str, float]:
+    """Median and p90 wall time of one ForceTracker update (Eq. 3 + Eq. 4) once Eq. 3 is active,
+    with the tracker set up as the tree's walk sets it (``options``)."""
     from .demo import load_demo
     from .model import ForceTracker
     from .train import load_field
@@ -131,14 +132,14 @@ def step_compute_ms(demo: str, field: str, n: int = 200) -> dict[str, float]:
     rng = np.random.default_rng(0)
     times = []
     while len(times) < n:
-        tr = ForceTracker(No, X_d, F_d)
+        tr = ForceTracker(No, X_d, F_d, **(options or {}))
         x = X_d[0].copy()
         for t in range(len(X_d) - 1):
             F = 1.3 * F_d[t] + rng.normal(0, 0.2, 2) + 0.5  # a stiffer shirt than the demonstration's
             t0 = time.perf_counter()
             nxt = tr.next_waypoint(t, x, F)
             dt = time.perf_counter() - t0
-            if t >= 6:
+            if tr.active:  # an update that fitted Eq. 3 and solved Eq. 4 (not the warm-up)
                 times.append(dt * 1e3)
             x = nxt if nxt is not None else X_d[t + 1]
     a = np.array(times[:n])
@@ -208,7 +209,9 @@ def bench_hanging(argv: list[str]) -> int:
     out = Path(ns.out)
     out.mkdir(parents=True, exist_ok=True)
 
-    compute = step_compute_ms(demo, field)
+    from .behaviour import tracker_options
+
+    compute = step_compute_ms(demo, field, tracker_options(walk["params"]))
     print(f"tracking update (Eq. 3 + Eq. 4): median {compute['median_ms']:.2f} ms, p90 {compute['p90_ms']:.2f} ms "
           f"over {compute['n']} steps (target: median <= 5 ms)")
 

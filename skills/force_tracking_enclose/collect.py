@@ -139,17 +139,117 @@ def collect_demo(argv: list[str]) -> int:
     return 0
 
 
-@register_command("collect", "tshirt-field", "dataset D: shear on a 1 cm grid left of the grasp, on the trained shirt")
+DEMO = "skills/force_tracking_enclose/data/demo_medium.npz"
+CROSS = "0.03,0 -0.03,0 0,0.03 0,-0.03"
+
+
+def _shifts(text: str) -> list[tuple[float, float]]:
+    try:
+        out = [tuple(float(v) for v in item.split(",")) for item in text.split()]
+    except ValueError:
+        out = []
+    if not out or any(len(o) != 2 for o in out):
+        raise VtbtError(f"--shifts: expected space-separated dx,dz pairs in metres (e.g. '{CROSS}'), got {text!r}")
+    return out  # type: ignore[return-value]
+
+
+@register_command("collect", "tshirt-field", "dataset D: shear on a grid of positions left of the grasp, on the trained shirt")
 def collect_field(argv: list[str]) -> int:
-    ap = argparse.ArgumentParser(prog="vtbt collect tshirt-field")
+    ap = argparse.ArgumentParser(
+        prog="vtbt collect tshirt-field",
+        description="Dataset D. 'shifts' (default): walk the demonstration's path shifted by each (dx, dz), one "
+                    "fresh episode each, and record the shear at every waypoint - positions reached the way the "
+                    "tracker reaches them. 'grid': one serpentine sweep of a grid (the cloth's history then differs "
+                    "from the task's: measured at the grasp point, the demonstration read 0.4 px there, the sweep, "
+                    "arriving after its first row, 5.1 px).")
     _common(ap)
+    ap.add_argument("--pattern", choices=("shifts", "grid"), default="shifts")
+    ap.add_argument("--demo", default=DEMO, help="shifts: the demonstration whose path is walked")
+    ap.add_argument("--shifts", default=CROSS, help="shifts: the (dx, dz) offsets, m")
+    ap.add_argument("--no-demo", action="store_true",
+                    help="shifts: leave out the demonstration's own samples (by default they are D's zero shift: "
+                         "the same shirt, episode and grasp)")
+    ap.add_argument("--jobs", type=int, default=2, help="shifts: walks simulated at once")
     ap.add_argument("--step", type=float, default=0.01, help="grid spacing (m; the paper: 1 cm)")
-    ap.add_argument("--left", type=float, default=0.34, help="how far left the grid may reach (m)")
-    ap.add_argument("--top-z", type=float, default=0.63, help="upper boundary: the hanger's bottom (m)")
-    ap.add_argument("--clear-x", type=float, default=0.48, help="left of this x (past the free tip) rows rise higher (m)")
-    ap.add_argument("--free-top-z", type=float, default=0.77, help="upper boundary past the tip (m)")
+    ap.add_argument("--left", type=float, default=0.34, help="grid: how far left the grid may reach (m)")
+    ap.add_argument("--top-z", type=float, default=0.63, help="grid: upper boundary, the hanger's bottom (m)")
+    ap.add_argument("--clear-x", type=float, default=0.48, help="grid: left of this x (past the free tip) rows rise higher (m)")
+    ap.add_argument("--free-top-z", type=float, default=0.77, help="grid: upper boundary past the tip (m)")
     ap.add_argument("--out", default="skills/force_tracking_enclose/data/field_medium_D.npz")
     ns = ap.parse_args(argv)
+    meta = {"command": "vtbt collect tshirt-field " + shlex.join(argv), "robot": ns.robot, "seed": ns.seed,
+            "pattern": ns.pattern}
+    if ns.pattern == "shifts":
+        X, F, walks = _along_shifted_demo(ns)
+        meta["walks"] = walks
+        meta["x_grasp"] = next(w["x_grasp"] for w in walks if "x_grasp" in w)
+    else:
+        X, F, meta["x_grasp"] = _grid_sweep(ns)
+    _save(ns.out, {"X": X, "F": F}, meta)
+    print(f"{ns.out}: {len(X)} points, shear up to {np.linalg.norm(F, axis=1).max():.2f} px")
+    return 0
+
+
+def _along_shifted_demo(ns: argparse.Namespace) -> tuple[np.ndarray, np.ndarray, list[dict[str, Any]]]:
+    """One episode per shift (the same seed: the same grasp), the path walked with the fixed method
+    until its end or the pad's limit - a walk stopped at the limit keeps the points it measured,
+    as the paper's region ends where the shear reaches the sensor's limit."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    from .demo import load_demo
+
+    from .demo import resolve
+
+    shifts = _shifts(ns.shifts)
+    load_demo(ns.demo)  # fail now, not after the first walk
+    if not ns.no_demo:  # its samples stand for the zero shift only if it was made the same way
+        with np.load(resolve(ns.demo), allow_pickle=False) as z:
+            made = json.loads(str(z["meta"])) if "meta" in z.files else {}
+        if (made.get("seed"), made.get("robot")) != (ns.seed, ns.robot) or ns.search_z is not None:
+            raise VtbtError(f"{ns.demo} was made with seed {made.get('seed')} on {made.get('robot')}; this D is for "
+                            f"seed {ns.seed} on {ns.robot}{' at another search height' if ns.search_z is not None else ''}"
+                            " - pass --no-demo (and a zero shift in --shifts) or a matching demonstration")
+    bb0, steps, tick = _grasp_part(ns.search_z)
+
+    def walk(shift: tuple[float, float]) -> dict[str, Any]:
+        tree = steps + [
+            {"name": "walk_or_stop", "fallback": [
+                {"skill": "force_tracking_enclose", "name": "walk_shifted",
+                 "params": {"method": "fixed", "demo": ns.demo, "offset_m": list(shift), "force_limit_px": 12.0,
+                            "rpy_deg": TOOL, "timeout_s": 400.0},
+                 "inputs": {"x_grasp": "{x_grasp}"}, "outputs": {"forces": "{forces}", "trajectory": "{trajectory}"}},
+                {"skill": "log", "name": "stopped", "params": {"message": "walk stopped (limit or blocked)"}}]},
+            {"skill": "open_gripper", "name": "release"},
+        ]
+        rc, bb, said = run_tree({"tree": "collect_tshirt_field", **tick, "blackboard": bb0,
+                                 "root": {"sequence": tree}}, ns.robot, ns.seed, 700.0)
+        if rc != 0 or "x_grasp" not in bb:
+            raise VtbtError(f"walk shifted by {shift}: the tree failed; nothing written\n{said}")
+        return bb
+
+    with ThreadPoolExecutor(max_workers=max(1, ns.jobs)) as pool:
+        results = list(pool.map(walk, shifts))
+    X, F, walks = [], [], []
+    if not ns.no_demo:
+        X_d, F_d = load_demo(ns.demo)
+        X.append(X_d)
+        F.append(F_d)
+        walks.append({"shift_m": [0.0, 0.0], "points": len(X_d), "from": ns.demo,
+                      "peak_px": float(np.linalg.norm(F_d, axis=1).max())})
+    for shift, bb in zip(shifts, results):
+        g = np.asarray(bb["x_grasp"], float)[[0, 2]]
+        T = np.asarray(bb.get("trajectory", []), float).reshape(-1, 2)
+        Fw = np.asarray(bb.get("forces", []), float).reshape(-1, 2)
+        n = min(len(T), len(Fw))
+        X.append(T[:n] - g)
+        F.append(Fw[:n])
+        walks.append({"shift_m": list(shift), "points": n, "x_grasp": list(map(float, bb["x_grasp"])),
+                      "peak_px": float(np.linalg.norm(Fw[:n], axis=1).max()) if n else 0.0})
+        print(f"  shift {shift}: {n} points, peak {walks[-1]['peak_px']:.2f} px, grasp x {bb['x_grasp'][0]:.3f}")
+    return np.concatenate(X), np.concatenate(F), walks
+
+
+def _grid_sweep(ns: argparse.Namespace) -> tuple[np.ndarray, np.ndarray, list[float]]:
     bb0, steps, tick = _grasp_part(ns.search_z)
     steps = steps + [
         {"skill": "tactile_field_scan", "name": "sweep_grid",
@@ -163,9 +263,4 @@ def collect_field(argv: list[str]) -> int:
                         ns.robot, ns.seed, 3600.0)
     if rc != 0:
         raise VtbtError(f"the sweep did not finish; nothing written\n{said}")
-    X, F = np.asarray(bb["X"], float), np.asarray(bb["F"], float)
-    meta = {"command": "vtbt collect tshirt-field " + shlex.join(argv), "robot": ns.robot, "seed": ns.seed,
-            "x_grasp": list(map(float, bb["x_grasp"]))}
-    _save(ns.out, {"X": X, "F": F}, meta)
-    print(f"{ns.out}: {len(X)} grid points, shear up to {np.linalg.norm(F, axis=1).max():.2f} px")
-    return 0
+    return np.asarray(bb["X"], float), np.asarray(bb["F"], float), list(map(float, bb["x_grasp"]))

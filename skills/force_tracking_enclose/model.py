@@ -115,23 +115,42 @@ def train_field(X: np.ndarray, F: np.ndarray, *, epochs: int = 1500, lr: float =
 
 
 def fit_affine(No: TactileField, X_run: np.ndarray, F_run: np.ndarray, *, min_points: int = 6,
-               min_force_n: float = 0.2, nominal: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, bool]:
+               min_force_n: float = 0.2, nominal: np.ndarray | None = None, informative_only: bool = False,
+               prior_points: float = 0.0, forget: float = 1.0) -> tuple[np.ndarray, np.ndarray, bool]:
     """Eq. 3. Returns (A, b, active); inactive (identity) until enough informative measurements.
 
     ``nominal``: ``N_o(X_run)`` if the caller already has it (the tracker keeps it per waypoint).
+    ``informative_only``: fit only the measurements above ``min_force_n`` (the paper fits them all).
+    ``prior_points``: ridge towards the uncorrected field (A = I, b = 0), worth this many measurements:
+    0 is the paper's plain least squares; on a walk whose readings barely change, the six unknowns
+    are otherwise fitted to noise.
+    ``forget``: the weight of a reading falls by this factor per newer one (1: all alike, the paper):
+    a shirt that pulls harder than the field only on part of the path is corrected while it does.
     """
     X_run, F_run = np.asarray(X_run, float), np.asarray(F_run, float)
-    if len(F_run) == 0 or int(np.sum(np.linalg.norm(F_run, axis=1) > min_force_n)) < min_points:
+    strong = np.linalg.norm(F_run, axis=1) > min_force_n if len(F_run) else np.zeros(0, bool)
+    if int(strong.sum()) < min_points:
         return np.eye(2), np.zeros(2), False
-    P = No.numpy(X_run) if nominal is None else np.asarray(nominal)  # nominal predictions
-    Phi = np.hstack([P, np.ones((len(P), 1))])  # F ~ [P 1] [A^T; b^T]
-    sol, *_ = np.linalg.lstsq(Phi, F_run, rcond=None)
+    P = No.numpy(X_run) if nominal is None else np.asarray(nominal, float)  # nominal predictions
+    if informative_only:
+        P, F_run = P[strong], F_run[strong]
+    wt = forget ** np.arange(len(P) - 1, -1, -1, dtype=float)  # the newest reading weighs 1
+    Phi = np.hstack([P, np.ones((len(P), 1))]) * np.sqrt(wt)[:, None]  # F ~ [P 1] [A^T; b^T], weighted rows
+    F_run = F_run * np.sqrt(wt)[:, None]
+    if prior_points <= 0:
+        sol, *_ = np.linalg.lstsq(Phi, F_run, rcond=None)
+    else:  # (Phi^T Phi + L) theta = Phi^T F + L theta_0, L worth prior_points readings of typical size
+        typical = (wt[:, None] * P**2).sum(axis=0) / wt.sum()
+        L = prior_points * np.diag(np.append(typical + 1e-9, 1.0))
+        theta0 = np.vstack([np.eye(2), np.zeros((1, 2))])
+        sol = np.linalg.solve(Phi.T @ Phi + L, Phi.T @ F_run + L @ theta0)
     return sol[:2].T, sol[2], True
 
 
 def shift_trajectory(No: TactileField, A: np.ndarray, b: np.ndarray, X_d: np.ndarray, F_d: np.ndarray, *,
                      w0: np.ndarray | None = None, affine: bool = False, iters: int = 8,
-                     max_shift_m: float = 0.1, h: float = 1e-4) -> tuple[np.ndarray, np.ndarray, float, float]:
+                     max_shift_m: float = 0.1, h: float = 1e-4,
+                     above_px: float | None = None) -> tuple[np.ndarray, np.ndarray, float, float]:
     """Eq. 4 over the remaining demonstration ``X_d, F_d``: returns (M, w, error before, after).
 
     Minimises the paper's objective, the mean force-tracking error ``||N_t(M x + w) - F^d||`` (N)
@@ -140,6 +159,10 @@ def shift_trajectory(No: TactileField, A: np.ndarray, b: np.ndarray, X_d: np.nda
     and a backtracking line search. The Jacobian comes from one batched evaluation of the network
     at the points and their small shifts, so a step costs a few forward passes (the control loop's
     budget), warm-started from the last step's ``w``.
+
+    ``above_px``: count a point's error only where the predicted shear is larger than the
+    demonstration's by more than this (a path is moved to pull less, never to pull more; the margin
+    keeps the field's own error from moving it). None: both ways, the paper.
     """
     X_d, F_d = np.asarray(X_d, float), np.asarray(F_d, float)
     n = len(X_d)
@@ -153,23 +176,35 @@ def shift_trajectory(No: TactileField, A: np.ndarray, b: np.ndarray, X_d: np.nda
     def residuals(batch: np.ndarray) -> np.ndarray:
         return No.numpy(batch) @ A.T + b
 
-    def cost(r: np.ndarray) -> float:
-        return float(np.linalg.norm(r - F_d, axis=1).mean())
+    mag_d = np.linalg.norm(F_d, axis=1)
 
-    before = cost(residuals(X_d))
-    r = residuals(points(p)) - F_d
-    best = cost(r + F_d)
-    for _ in range(iters):
-        # one batch: the points, then the points moved by h along each free parameter
-        batch = [points(p)]
+    def counted(pred: np.ndarray) -> np.ndarray:
+        return np.linalg.norm(pred, axis=1) > mag_d + above_px if above_px is not None else np.ones(n, bool)
+
+    def cost(pred: np.ndarray) -> float:
+        return float((np.linalg.norm(pred - F_d, axis=1) * counted(pred)).mean())
+
+    before = best = None
+    for it in range(max(1, iters)):
+        # one batch: (first time only: the unshifted points,) the points, then the points moved by h
+        # along each free parameter
+        batch = [X_d] if before is None else []
+        batch.append(points(p))
         for k in free:
             q = p.copy()
             q[k] += h
             batch.append(points(q))
         out = residuals(np.concatenate(batch)).reshape(len(batch), n, 2)
+        if before is None:
+            before, out = cost(out[0]), out[1:]
+            best = cost(out[0])
+        if it >= iters:
+            break
         r = out[0] - F_d
         J = np.stack([(out[i + 1] - out[0]) / h for i in range(len(free))], axis=-1)  # n x 2 x k
-        wts = 1.0 / np.maximum(np.linalg.norm(r, axis=1), 1e-3)
+        wts = counted(out[0]) / np.maximum(np.linalg.norm(r, axis=1), 1e-3)
+        if not wts.any():
+            break  # nothing pulls harder than the demonstration (above_px): no reason to move
         H = np.einsum("n,nik,nil->kl", wts, J, J) + 1e-9 * np.eye(len(free))
         g = np.einsum("n,nik,ni->k", wts, J, r)
         step = -np.linalg.solve(H, g)
@@ -188,14 +223,26 @@ def shift_trajectory(No: TactileField, A: np.ndarray, b: np.ndarray, X_d: np.nda
 
 
 class ForceTracker:
-    """Algorithm 2, one waypoint at a time: ``next_waypoint(t, x_t, F_t)`` -> ``x_{t+1}``."""
+    """Algorithm 2, one waypoint at a time: ``next_waypoint(t, x_t, F_t)`` -> ``x_{t+1}``.
+
+    Defaults are the paper's. Options for a field that is only roughly right: ``informative_only``
+    and ``prior_points`` (see :func:`fit_affine`), ``horizon`` (Eq. 4 over the next waypoints
+    only, not the whole remainder: far points lie where D has no samples and the field
+    extrapolates), ``max_step_m`` (how much the shift may change per waypoint), ``max_shift_m`` (how far
+    it may go in all: where D has samples), ``forget`` and ``above_px`` (see :func:`shift_trajectory`).
+    """
 
     def __init__(self, No: TactileField, X_d: np.ndarray, F_d: np.ndarray, *, affine: bool = False,
-                 min_points: int = 6, min_force_n: float = 0.2, iters: int = 8, max_step_m: float = 0.01):
+                 min_points: int = 6, min_force_n: float = 0.2, iters: int = 8, max_step_m: float = 0.01,
+                 informative_only: bool = False, prior_points: float = 0.0, horizon: int = 0,
+                 forget: float = 1.0, max_shift_m: float = 0.1, above_px: float | None = None):
         self.No, self.X_d, self.F_d = No, np.asarray(X_d, float), np.asarray(F_d, float)
         self.affine, self.min_points, self.min_force_n, self.iters = affine, min_points, min_force_n, iters
-        self.max_step_m = max_step_m  # the shift may change this much per waypoint: a fit on the first few,
-        # nearly equal readings is ill-conditioned and once moved the arm 5+ cm in one step (saturating the pad)
+        self.max_step_m = max_step_m  # a fit on the first few, nearly equal readings is ill-conditioned
+        # and once moved the arm 5+ cm in one step (saturating the pad)
+        self.informative_only, self.prior_points, self.horizon = informative_only, prior_points, horizon
+        self.forget, self.max_shift_m = forget, max_shift_m  # the shift stays where D has samples
+        self.above_px = above_px
         self.X_run: list[np.ndarray] = []
         self.F_run: list[np.ndarray] = []
         self.P_run: list[np.ndarray] = []  # N_o at each visited waypoint
@@ -221,9 +268,14 @@ class ForceTracker:
             return self.X_d[t + 1].copy()
         self.A, self.b, self.active = fit_affine(self.No, np.array(self.X_run), np.array(self.F_run),
                                                  min_points=self.min_points, min_force_n=self.min_force_n,
-                                                 nominal=np.array(self.P_run))
+                                                 nominal=np.array(self.P_run), informative_only=self.informative_only,
+                                                 prior_points=self.prior_points, forget=self.forget)
+        if not self.active and self.informative_only:
+            return self.M @ self.X_d[t + 1] + self.w  # no evidence yet: keep the path as it is
+        end = self.steps if self.horizon <= 0 else min(self.steps, t + 1 + self.horizon)
         w_prev = self.w.copy()
-        self.M, w, _, _ = shift_trajectory(self.No, self.A, self.b, self.X_d[t + 1:], self.F_d[t + 1:],
-                                           w0=self.w, affine=self.affine, iters=self.iters)
+        self.M, w, _, _ = shift_trajectory(self.No, self.A, self.b, self.X_d[t + 1:end], self.F_d[t + 1:end],
+                                           w0=self.w, affine=self.affine, iters=self.iters,
+                                           max_shift_m=self.max_shift_m, above_px=self.above_px)
         self.w = w_prev + np.clip(w - w_prev, -self.max_step_m, self.max_step_m)
         return self.M @ self.X_d[t + 1] + self.w

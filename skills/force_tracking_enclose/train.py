@@ -92,6 +92,7 @@ def main(argv: list[str]) -> int:
         "validation": "4 points linearly interpolated between every other neighbouring sample (the paper)",
     }
     save_field(model, ns.out, card)
-    print(f"trained on {len(X)} samples in {card['train_s']} s: train RMSE {rep.train_rmse_n:.4f} N, "
-          f"validation RMSE {rep.val_rmse_n:.4f} N -> {ns.out} (+ {Path(ns.out).with_suffix('.json').name})")
+    print(f"trained on {len(X)} samples in {card['train_s']} s: train RMSE {rep.train_rmse_n:.4f}, "
+          f"validation RMSE {rep.val_rmse_n:.4f} (in F's units: px on the hanging station) -> {ns.out} "
+          f"(+ {Path(ns.out).with_suffix('.json').name})")
     return 0

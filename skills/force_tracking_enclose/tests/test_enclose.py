@@ -86,6 +86,19 @@ def test_fixed_walks_the_demonstration_and_feels_the_stretch(tmp_path, vtbt_harn
     assert mag[-1] > mag[0] + 2.0 and np.corrcoef(np.arange(len(mag)), mag)[0, 1] > 0.9  # stretch is felt
 
 
+def test_fixed_with_an_offset_walks_the_shifted_path(tmp_path, vtbt_harness):
+    """How dataset D is collected: the demonstration's path, shifted as the tracker would shift it."""
+    (tmp_path / "path.yaml").write_text(PATH)
+    res = vtbt_harness.run_tree(grasp_then(enclose("fixed", str(tmp_path / "path.yaml"), offset_m=[0.01, -0.01])),
+                                robot=strip_setup(tmp_path / "s", 2e5), max_time_s=60)
+    assert res.status == "SUCCESS", res.reason
+    from skills.force_tracking_enclose.demo import load_demo
+
+    X_d, _ = load_demo(str(tmp_path / "path.yaml"))
+    traj = np.array(res.outputs["trajectory"])
+    assert np.abs(traj - (np.array(GRASP)[[0, 2]] + X_d + [0.01, -0.01])).max() < 0.003
+
+
 def test_force_limit_stops_the_arm_and_fails(tmp_path, vtbt_harness):
     (tmp_path / "path.yaml").write_text(PATH)
     res = vtbt_harness.run_tree(grasp_then(enclose("fixed", str(tmp_path / "path.yaml"), force_limit_px=1.5)),

@@ -48,6 +48,49 @@ def test_eq3_waits_for_six_informative_points(nominal):
     assert not active and np.array_equal(A, np.eye(2)) and np.array_equal(b, np.zeros(2))
 
 
+def test_eq3_with_a_prior_stays_near_the_nominal_field_on_uninformative_readings(nominal):
+    """A walk's first readings: the grasp's squeeze plus noise, nearly the same at every point."""
+    No, _, X = nominal
+    rng = np.random.default_rng(3)
+    Xr = X[:8]
+    Fr = np.array([0.8, 0.3]) + 0.05 * rng.standard_normal((8, 2))
+    A_plain, *_ = fit_affine(No, Xr, Fr)
+    A_prior, b_prior, active = fit_affine(No, Xr, Fr, prior_points=6)
+    assert active
+    assert np.linalg.norm(A_plain - np.eye(2)) > 0.5  # six unknowns fitted to noise
+    assert np.linalg.norm(A_prior - np.eye(2)) < 0.5 * np.linalg.norm(A_plain - np.eye(2))
+    # and with informative readings the prior barely moves the exact answer
+    A_true, b_true = np.array([[1.3, 0.2], [-0.1, 0.7]]), np.array([0.4, -0.25])
+    Xr = X[::5][:40]
+    A, b, _ = fit_affine(No, Xr, No.numpy(Xr) @ A_true.T + b_true, prior_points=2)
+    assert np.allclose(A, A_true, atol=0.1) and np.allclose(b, b_true, atol=0.1)
+
+
+def test_eq3_informative_only_ignores_the_flat_start(nominal):
+    No, _, X = nominal
+    A_true, b_true = np.array([[1.3, 0.2], [-0.1, 0.7]]), np.array([0.4, -0.25])
+    Xr = X[::7][:20]
+    Fr = No.numpy(Xr) @ A_true.T + b_true
+    Fr[:6] = 0.05  # before the cloth pulls: readings that no affine map of the field explains
+    strong = np.linalg.norm(Fr, axis=1) > 0.2
+    A, b, active = fit_affine(No, Xr, Fr, informative_only=True)
+    assert active and np.allclose(A, A_true, atol=1e-4) and np.allclose(b, b_true, atol=1e-4), strong.sum()
+
+
+def test_eq3_with_forgetting_follows_a_distortion_that_changes_along_the_path(nominal):
+    No, _, X = nominal
+    Xr = X[::5][:30]
+    P = No.numpy(Xr)
+    A1, b1 = np.eye(2), np.zeros(2)
+    A2, b2 = np.array([[1.4, 0.1], [0.0, 1.2]]), np.array([-0.6, 0.3])  # the shirt pulls harder from here on
+    Fr = np.concatenate([P[:20] @ A1.T + b1, P[20:] @ A2.T + b2])
+    err = {}
+    for forget in (1.0, 0.6):
+        A, b, _ = fit_affine(No, Xr, Fr, forget=forget)
+        err[forget] = np.abs(P[20:] @ A.T + b - Fr[20:]).mean()
+    assert err[0.6] < 0.2 * err[1.0], err
+
+
 def demo(No):
     s = np.linspace(0, 1, 25)
     X_d = np.stack([0.02 + 0.15 * s, 0.01 + 0.07 * s**2], 1)  # a 1 cm-step sweep up and across
@@ -73,6 +116,15 @@ def test_eq4_with_a_full_affine_m_does_at_least_as_well_as_a_shift(nominal):
     *_, shift_only = shift_trajectory(No, A, b, X_d, F_d, iters=60)
     M, _, _, with_m = shift_trajectory(No, A, b, X_d, F_d, iters=60, affine=True)
     assert with_m <= shift_only + 1e-6 and not np.allclose(M, np.eye(2))
+
+
+def test_eq4_above_only_moves_a_path_that_pulls_harder_and_leaves_one_that_pulls_less(nominal):
+    No, _, _ = nominal
+    X_d, F_d = demo(No)
+    _, w_soft, *_ = shift_trajectory(No, 0.6 * np.eye(2), np.zeros(2), X_d, F_d, iters=60, above_px=0.1)
+    assert np.allclose(w_soft, 0.0)  # a softer shirt: the demonstration's path pulls less - left alone
+    _, w_stiff, before, after = shift_trajectory(No, 1.6 * np.eye(2), np.zeros(2), X_d, F_d, iters=60, above_px=0.1)
+    assert np.linalg.norm(w_stiff) > 1e-3 and after < 0.9 * before, (before, after)  # measured: 1.03 -> 0.83 px
 
 
 def test_algorithm_2_tracks_the_demonstrated_forces_better_than_fixed_positions(nominal):
