@@ -80,7 +80,8 @@ root:
                   horizon: 10              # Eq. 4 over the next 10 cm of path
                   max_step_m: 0.02
                   max_shift_m: 0.03        # D's walks are shifted +-3 cm: beyond, the field extrapolates
-                  above_px: 1.0            # move the path to pull less, never to pull more than the demonstration
+                  above_px: 3.0            # move the path only to pull less than the demonstration, and only where the
+                                           # field predicts 3 px over it: ~4x its validation RMSE (0.68 px), so its own error does not
                   timeout_s: 300.0
                 inputs: {x_grasp: "{x_grasp}"}
                 outputs: {peak_force_px: "{peak_force_px}", trajectory: "{trajectory}", forces: "{forces}", x_end: "{x_end}"}
