@@ -49,10 +49,11 @@ def tracker_options(params: dict[str, Any]) -> dict[str, Any]:
     def get(name: str) -> Any:
         return params.get(name, ForceTrackingEnclose.params[name].default)
 
+    above = float(get("above_px"))
     return {"affine": bool(get("affine")), "min_force_n": float(get("min_force_px")),
             "informative_only": bool(get("fit_informative_only")), "prior_points": float(get("prior_points")),
             "horizon": int(get("horizon")), "max_step_m": float(get("max_step_m")), "forget": float(get("forget")),
-            "max_shift_m": float(get("max_shift_m")), "above_px": None if float(get("above_px")) < 0 else float(get("above_px"))}
+            "max_shift_m": float(get("max_shift_m")), "above_px": None if above < 0 else above}
 
 
 @register_skill("force_tracking_enclose")

@@ -50,3 +50,12 @@ def test_a_kept_run_is_reused_only_under_the_same_key(tmp_path):
     assert cached_run(tmp_path, "medium_fixed_3", key, lambda: run(False)) == {"success": True}  # kept
     assert cached_run(tmp_path, "medium_fixed_3", "other", lambda: run(False)) == {"success": False}  # rerun
     assert calls == [True, False]
+
+
+def test_the_timed_tracker_is_set_up_as_the_tree_sets_it():
+    from skills.force_tracking_enclose.behaviour import tracker_options
+
+    params = walk_node(yaml.safe_load(resolve(TREE).read_text()))["params"]
+    opts = tracker_options(params)
+    assert opts["horizon"] == params["horizon"] and opts["above_px"] == params["above_px"]
+    assert tracker_options({})["above_px"] is None and tracker_options({})["forget"] == 1.0  # the paper's defaults
