@@ -196,9 +196,7 @@ def _along_shifted_demo(ns: argparse.Namespace) -> tuple[np.ndarray, np.ndarray,
     as the paper's region ends where the shear reaches the sensor's limit."""
     from concurrent.futures import ThreadPoolExecutor
 
-    from .demo import load_demo
-
-    from .demo import resolve
+    from .demo import load_demo, resolve
 
     shifts = _shifts(ns.shifts)
     load_demo(ns.demo)  # fail now, not after the first walk
@@ -230,6 +228,13 @@ def _along_shifted_demo(ns: argparse.Namespace) -> tuple[np.ndarray, np.ndarray,
     with ThreadPoolExecutor(max_workers=max(1, ns.jobs)) as pool:
         results = list(pool.map(walk, shifts))
     X, F, walks = [], [], []
+    if not ns.no_demo:
+        g_demo = np.asarray(made.get("x_grasp", [np.nan] * 3), float)
+        g_walk = np.asarray(results[0]["x_grasp"], float)
+        if not np.allclose(g_demo, g_walk, atol=0.002):  # the same seed gave another grasp: another episode
+            print(f"  the walks grasped at {g_walk.round(3).tolist()}, the demonstration at {g_demo.round(3).tolist()}: "
+                  "its samples are left out", file=sys.stderr)
+            ns.no_demo = True
     if not ns.no_demo:
         X_d, F_d = load_demo(ns.demo)
         X.append(X_d)

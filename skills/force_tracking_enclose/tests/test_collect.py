@@ -22,3 +22,29 @@ def test_the_demonstration_stands_for_the_zero_shift_only_if_made_the_same_way(t
     with pytest.raises(VtbtError, match="another search height"):
         collect_field(["--search-z", "0.45", "--out", str(out)])
     assert not out.exists()
+
+
+def test_walks_and_the_demonstration_make_one_dataset(tmp_path, monkeypatch):
+    """The assembly, with each walk's tree run stood in for by what a stopped walk returns."""
+    import json
+
+    import numpy as np
+
+    from skills.force_tracking_enclose import collect
+    from skills.force_tracking_enclose.demo import load_demo
+
+    def fake_run(doc, robot, seed, max_time_s):
+        walk = doc["root"]["sequence"][-2]["fallback"][0]
+        dx, dz = walk["params"]["offset_m"]
+        T = [[0.745 + dx - 0.01 * k, 0.46 + dz] for k in range(3)]  # three waypoints, then the limit
+        return 0, {"x_grasp": [0.745, -0.03, 0.46], "trajectory": T, "forces": [[-1.0, 0.0]] * 3}, ""
+
+    monkeypatch.setattr(collect, "run_tree", fake_run)
+    out = tmp_path / "D.npz"
+    assert collect_field(["--shifts", "0.03,0 0,-0.03", "--out", str(out)]) == 0
+    X_d, _ = load_demo(collect.DEMO)
+    with np.load(out) as z:
+        X, meta = z["X"], json.loads(str(z["meta"]))
+    assert len(X) == len(X_d) + 6
+    assert np.allclose(X[len(X_d)], [0.03, 0.0]) and np.allclose(X[-1], [-0.02, -0.03])  # relative to the grasp
+    assert [w["shift_m"] for w in meta["walks"]] == [[0.0, 0.0], [0.03, 0.0], [0.0, -0.03]]
