@@ -98,12 +98,33 @@ def test_a_pinch_on_the_shirt_is_felt_and_held_and_open_fingers_hold_nothing(vtb
         {"skill": "move_to_pose", "params": {"linear": True, "speed_m_s": 0.05}, "inputs": {"position": edge, "rpy_deg": tool}},
     ]}}
     assert vtbt_harness.run_tree(approach, backend=b, max_time_s=30).status == "SUCCESS"
-    lock = next(c for c in b.controllers if type(c).__name__ == "MujocoClothLock")  # the run's own
+    lock = next(c for c in b.observers if type(c).__name__ == "MujocoClothLock")  # the run's own
     assert lock.vertex < 0  # the open fingers straddle the shirt and touch it: no pinch
     b.run_until(b.robot.part("gripper", Gripper).close_to(0.0008, force_n=10.0))
     b.advance(0.3)
     frames = [b.robot.part(p, TactileSensor).read() for p in ("left_pad", "right_pad")]
     assert all(f.contact and f.normal_force_n > 1.0 for f in frames), [f.normal_force_n for f in frames]
     assert lock.vertex >= 0
+    for _ in range(20):  # the lock judges the step's solved contact forces, not scratch memory
+        b.step()
+        assert np.isfinite(lock.force) and lock.force == pytest.approx(lock._pinch()[0])
+
+    # lift the pinch 4 cm: the shirt, held below on the hanger, pulls the finger down; the gel's
+    # shear says so, and the held patch stays at the pads (a soft lock let it stretch away)
+    from skills.common.poses import pose
+    from vtbt.robot.interfaces import Arm
+
+    pad = b.robot.part("left_pad", TactileSensor)
+    held = [int(b.model.eq_obj2id[e]) for e in lock.eqs if b.data.eq_active[e]]
+    def patch() -> np.ndarray:
+        return np.array([b.data.xpos[v] - b.data.geom_xpos[lock.pads[0]] for v in held])
+    before = patch()
+    b.run_until(b.robot.part("arm", Arm).move_linear(pose([0.74, -0.03, 0.50], tool), speed_m_s=0.05))
+    b.advance(0.3)
+    f = pad.read()
+    R = b.data.cam_xmat[pad.cam].reshape(3, 3)
+    shear_world = f.shear_force_n[0] * R[:, 0] - f.shear_force_n[1] * R[:, 1]  # image v = -camera y
+    assert shear_world[2] < -0.1 and lock.vertex >= 0, (shear_world, lock.vertex)
+    assert np.linalg.norm(patch() - before, axis=1).max() < 0.003
     b.run_until(b.robot.part("gripper", Gripper).open())
     assert lock.vertex < 0

@@ -3,7 +3,9 @@
 The clock is ``MjData.time``. A tick of period ``dt`` runs ``round(dt / timestep)`` physics steps;
 before each step every controller (arm, gripper) computes its command from that step's state
 (``mj_step1`` -> control -> ``mj_step2``), so control runs at the physics rate (500 Hz by default)
-and the guards see every step. Runs are reproducible under a seed.
+and the guards see every step. Parts that judge contact forces (the cloth lock) look after
+``mj_step2`` (``after_step``): between the two halves the constraint forces are not yet solved
+(``efc_force`` is scratch memory there: it read NaN and 10^5 N on a pinched shirt). Runs are reproducible under a seed.
 """
 
 from __future__ import annotations
@@ -73,6 +75,7 @@ class MujocoBackend(Backend):
         self.clock = _DataClock(self.data)
         self.scene = scene
         self.controllers: list[Any] = []
+        self.observers: list[Any] = []
         self.episode_module = None
         self.episode_info: dict[str, Any] = {}
         if self.setup is not None and self.setup.episode:
@@ -80,7 +83,7 @@ class MujocoBackend(Backend):
         self._build_parts()
 
     def _build_parts(self) -> None:
-        self.controllers = []
+        self.controllers, self.observers = [], []
         if self.setup is None:
             self.robot = None
             return
@@ -118,6 +121,7 @@ class MujocoBackend(Backend):
                 labels = labels_fn(self.model) if callable(labels_fn) else {}
                 parts[pname] = MujocoTruth(pname, cfg.settings, self.model, self.data, labels, lambda: self.episode_info)
         self.controllers = [p for p in parts.values() if hasattr(p, "control")]
+        self.observers = [p for p in parts.values() if hasattr(p, "after_step")]
         self.robot = Robot(self.setup.name, parts)
 
     def _apply_home(self) -> None:
@@ -150,7 +154,7 @@ class MujocoBackend(Backend):
         self.data.time = t
         self._apply_home()
         mujoco.mj_forward(self.model, self.data)
-        for c in self.controllers:
+        for c in self._stateful():
             if hasattr(c, "ctrl"):
                 c.ctrl.reset()
             elif hasattr(c, "reset"):
@@ -167,6 +171,9 @@ class MujocoBackend(Backend):
             mujoco.mj_resetData(self.model, self.data)
             mujoco.mj_forward(self.model, self.data)
 
+    def _stateful(self) -> list[Any]:
+        return self.controllers + [o for o in self.observers if o not in self.controllers]
+
     def step(self) -> None:
         """One physics step with the control loop in it."""
         m, d = self.model, self.data
@@ -178,6 +185,8 @@ class MujocoBackend(Backend):
             mujoco.mj_step2(m, d)
         else:
             mujoco.mj_step(m, d)
+        for o in self.observers:
+            o.after_step(d.time)
 
     def run_until(self, status: Any, max_steps: int = 6000) -> Any:
         """Step until a MotionStatus is done (or ``max_steps``); for scripts, tests and benchmarks."""
@@ -207,8 +216,9 @@ class MujocoBackend(Backend):
     def set_state(self, state: np.ndarray) -> None:
         mujoco.mj_setState(self.model, self.data, state, mujoco.mjtState.mjSTATE_INTEGRATION)
         mujoco.mj_forward(self.model, self.data)
-        for c in self.controllers:  # hold where the restored state is, not where we were
-            c.reset()
+        for c in self._stateful():  # hold where the restored state is, not where we were
+            if hasattr(c, "reset"):
+                c.reset()
 
     def close(self) -> None:
         if self.robot is not None:

@@ -81,7 +81,10 @@ class MujocoClothLock:
     ``slip_force_n`` (unset): the pinch's friction limit - a held cloth pulling harder than this
     along the pads' faces slips out of the fingers (the lock lets go), as an overloaded grasp does; ``max_gap_m`` (unset):
     no pinch while the pads' centres are further apart than this (open fingers inside a garment
-    touch both its layers)."""
+    touch both its layers); ``solref``/``solimp`` (two timesteps, critically damped; 0.99 0.999
+    0.001): the equalities' softness, set here because MuJoCo's default connect is soft in
+    proportion to the vertex's tiny mass - a held shirt patch pulled with 5 N stretched 8 cm away
+    from the pads, where this keeps it within a millimetre."""
 
     def __init__(self, name: str, settings: dict[str, Any], model: mujoco.MjModel, data: mujoco.MjData):
         self.name, self.model, self.data = name, model, data
@@ -104,6 +107,13 @@ class MujocoClothLock:
             if m.eq_type[e] != mujoco.mjtEq.mjEQ_CONNECT or m.eq_obj1id[e] != self.body:
                 raise VtbtError(f"cloth_lock part '{name}': equality '{eq}' must be a connect with body1 '{body}'")
             self.eqs.append(e)
+        solref = [float(v) for v in settings.get("solref", [2 * m.opt.timestep, 1.0])]
+        solimp = [float(v) for v in settings.get("solimp", [0.99, 0.999, 0.001])]
+        if len(solref) != 2 or len(solimp) != 3:
+            raise VtbtError(f"cloth_lock part '{name}': 'solref' takes 2 numbers and 'solimp' 3")
+        for e in self.eqs:
+            m.eq_solref[e] = solref
+            m.eq_solimp[e, :3] = solimp
         self.radius_m = float(settings.get("radius_m", 0.015))
         self.min_force_n = float(settings.get("min_force_n", 1.0))
         gap = settings.get("release_gap_m")
@@ -158,7 +168,8 @@ class MujocoClothLock:
                     pts.append(c.pos.copy())
         return min(force), (np.mean(pts, axis=0) if pts else None)
 
-    def control(self, t: float) -> None:
+    def after_step(self, t: float) -> None:
+        """Judged on the step's solved contact forces (the backend calls it after ``mj_step2``)."""
         self.n += 1
         if self.n % self.every:
             return

@@ -96,8 +96,10 @@ class MujocoTactile:
         return normal, shear, cloth
 
     def _held_force(self) -> np.ndarray:
-        """Force (world) that active connect equalities hanging on this pad's finger carry: a
-        simulated cloth grasp lock stands in for the friction of the pinch, so the gel feels it."""
+        """Force (world) that active connect equalities hanging on this pad's finger put on it: a
+        simulated cloth grasp lock stands in for the pinch (its friction and the part of the
+        squeeze it takes up), so the gel feels it. MuJoCo applies a connect's ``efc_force`` to
+        body1 as it is and to body2 negated."""
         m, d = self.model, self.data
         if not m.neq:
             return np.zeros(3)
@@ -107,7 +109,7 @@ class MujocoTactile:
         for e in np.flatnonzero((m.eq_obj1id == body) & (m.eq_type == mujoco.mjtEq.mjEQ_CONNECT) & (d.eq_active != 0)):
             f = d.efc_force[:d.nefc][rows & (d.efc_id[:d.nefc] == e)]
             if f.size == 3:
-                out -= f  # the constraint's force on body1 (the finger), as the cloth pulls it
+                out += f  # on body1, the finger
         return out
 
     def surface(self) -> np.ndarray:
