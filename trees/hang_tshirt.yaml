@@ -71,9 +71,9 @@ root:
                   demo: skills/force_tracking_enclose/data/demo_medium.npz
                   field: skills/force_tracking_enclose/data/field_medium.pt
                   rpy_deg: [0.0, 90.0, 0.0]
-                  force_limit_px: 12.0
+                  force_limit_px: 14.0       # ~14 N: stop before the pinch (2 x 0.8 x 10 N = 16 N) lets the shirt slip out
                   # Algorithm 2 as the station needs it (the paper's defaults in vtbt skills force_tracking_enclose):
-                  min_force_px: 1.5        # the grasp alone reads ~0.8 px: only a rising shear is evidence for Eq. 3
+                  min_force_px: 1.5        # the grasp alone reads 0.2-0.6 px: only a rising shear is evidence for Eq. 3
                   fit_informative_only: true
                   prior_points: 2          # Eq. 3 leans towards the uncorrected field while readings are few
                   forget: 0.7              # ... and follows a shirt that pulls harder on part of the path only
@@ -81,7 +81,7 @@ root:
                   max_step_m: 0.02
                   max_shift_m: 0.03        # D's walks are shifted +-3 cm: beyond, the field extrapolates
                   above_px: 3.0            # move the path only to pull less than the demonstration, and only where the
-                                           # field predicts 3 px over it: ~4x its validation RMSE (0.68 px), so its own error does not
+                                           # field predicts 3 px over it: ~6x its validation RMSE (0.46 px), so its own error does not move it
                   timeout_s: 300.0
                 inputs: {x_grasp: "{x_grasp}"}
                 outputs: {peak_force_px: "{peak_force_px}", trajectory: "{trajectory}", forces: "{forces}", x_end: "{x_end}"}

@@ -30,16 +30,18 @@ parts:
     speed_m_s: 0.1       # 2F-140: 30-250 mm/s
     max_speed_m_s: 0.15
   left_pad:               # GelSight-Mini-like: 240 x 320 image, 7 x 9 markers (docs/tactile.md)
+    # 1 px per N up to 30 px a marker: a shirt pinched with 10 N covers a third to a half of the
+    # gel, so the mean displacement follows the pull up to ~13 N (at 3 px/N, 14 px it flattened above 1 N)
     type: tactile
     camera: left_pad_cam
     pad_geom: left_pad
     hide_group: 4
     rate_hz: 30
-    gel: {stiffness_n_per_m3: 1.0e8, max_indent_m: 0.0015, marker_gain_px_per_n: 3.0, marker_max_px: 14.0, noise_std: 1.5}
+    gel: {stiffness_n_per_m3: 1.0e8, max_indent_m: 0.0015, marker_gain_px_per_n: 1.0, marker_max_px: 30.0, noise_std: 1.5}
   right_pad:
     type: tactile
     camera: right_pad_cam
     pad_geom: right_pad
     hide_group: 5
     rate_hz: 30
-    gel: {stiffness_n_per_m3: 1.0e8, max_indent_m: 0.0015, marker_gain_px_per_n: 3.0, marker_max_px: 14.0, noise_std: 1.5, seed: 1}
+    gel: {stiffness_n_per_m3: 1.0e8, max_indent_m: 0.0015, marker_gain_px_per_n: 1.0, marker_max_px: 30.0, noise_std: 1.5, seed: 1}

@@ -52,6 +52,31 @@ def _grasp_part(search_z: float | None) -> tuple[dict[str, Any], list[dict[str, 
     return bb, steps[: names.index(GRASPED) + 1], tick
 
 
+def tree_force_limit() -> float:
+    """The task tree's shear limit (its enclosing walk's ``force_limit_px``): the demonstration and
+    D are walked under the limit the task itself will run with."""
+    import yaml
+
+    from .demo import resolve
+
+    def find(node: Any) -> Any:
+        if isinstance(node, dict):
+            if node.get("skill") == "force_tracking_enclose":
+                return node
+            node = list(node.values())
+        if isinstance(node, list):
+            for c in node:
+                hit = find(c)
+                if hit is not None:
+                    return hit
+        return None
+
+    walk = find(yaml.safe_load(resolve(TREE).read_text()))
+    if walk is None or "force_limit_px" not in walk.get("params", {}):
+        raise VtbtError(f"{TREE}: no force_tracking_enclose step with a force_limit_px param")
+    return float(walk["params"]["force_limit_px"])
+
+
 SEARCH_LINE = ("ready", "search_left", "search_right", "wide_left", "wide_right")  # the tree's search-line poses
 
 
@@ -116,7 +141,7 @@ def collect_demo(argv: list[str]) -> int:
     bb0, steps, tick = _grasp_part(ns.search_z)
     steps = steps + [
         {"skill": "force_tracking_enclose", "name": "walk_taught_path",
-         "params": {"method": "fixed", "demo": ns.path, "force_limit_px": 14.0, "rpy_deg": TOOL, "timeout_s": 400.0},
+         "params": {"method": "fixed", "demo": ns.path, "force_limit_px": tree_force_limit(), "rpy_deg": TOOL, "timeout_s": 400.0},
          "inputs": {"x_grasp": "{x_grasp}"},
          "outputs": {"forces": "{forces}", "trajectory": "{trajectory}", "x_end": "{x_end}"}},
         {"skill": "open_gripper", "name": "release"},
@@ -213,7 +238,7 @@ def _along_shifted_demo(ns: argparse.Namespace) -> tuple[np.ndarray, np.ndarray,
         tree = steps + [
             {"name": "walk_or_stop", "fallback": [
                 {"skill": "force_tracking_enclose", "name": "walk_shifted",
-                 "params": {"method": "fixed", "demo": ns.demo, "offset_m": list(shift), "force_limit_px": 12.0,
+                 "params": {"method": "fixed", "demo": ns.demo, "offset_m": list(shift), "force_limit_px": tree_force_limit(),
                             "rpy_deg": TOOL, "timeout_s": 400.0},
                  "inputs": {"x_grasp": "{x_grasp}"}, "outputs": {"forces": "{forces}", "trajectory": "{trajectory}"}},
                 {"skill": "log", "name": "stopped", "params": {"message": "walk stopped (limit or blocked)"}}]},
@@ -260,7 +285,7 @@ def _grid_sweep(ns: argparse.Namespace) -> tuple[np.ndarray, np.ndarray, list[fl
         {"skill": "tactile_field_scan", "name": "sweep_grid",
          "params": {"step_m": ns.step, "left_m": ns.left, "below_m": 0.02, "top_z_m": ns.top_z, "rpy_deg": TOOL,
                     "clear_x_m": ns.clear_x, "free_top_z_m": ns.free_top_z, "timeout_s": 3400.0,
-                    "force_limit_px": 14.5},  # rows end at stop_px; a jump to the pad's saturation (14 px) ends one too
+                    "force_limit_px": tree_force_limit()},  # rows end at stop_px; a jump past the task's limit ends the sweep
          "inputs": {"x_grasp": "{x_grasp}"}, "outputs": {"X": "{X}", "F": "{F}"}},
         {"skill": "open_gripper", "name": "release"},
     ]

@@ -31,13 +31,16 @@ def test_walks_and_the_demonstration_make_one_dataset(tmp_path, monkeypatch):
     import numpy as np
 
     from skills.force_tracking_enclose import collect
-    from skills.force_tracking_enclose.demo import load_demo
+    from skills.force_tracking_enclose.demo import load_demo, resolve
+
+    with np.load(resolve(collect.DEMO)) as z:
+        gx, gy, gz = json.loads(str(z["meta"]))["x_grasp"]  # the walks grasp where the demonstration did
 
     def fake_run(doc, robot, seed, max_time_s):
         walk = doc["root"]["sequence"][-2]["fallback"][0]
         dx, dz = walk["params"]["offset_m"]
-        T = [[0.745 + dx - 0.01 * k, 0.46 + dz] for k in range(3)]  # three waypoints, then the limit
-        return 0, {"x_grasp": [0.745, -0.03, 0.46], "trajectory": T, "forces": [[-1.0, 0.0]] * 3}, ""
+        T = [[gx + dx - 0.01 * k, gz + dz] for k in range(3)]  # three waypoints, then the limit
+        return 0, {"x_grasp": [gx, gy, gz], "trajectory": T, "forces": [[-1.0, 0.0]] * 3}, ""
 
     monkeypatch.setattr(collect, "run_tree", fake_run)
     out = tmp_path / "D.npz"

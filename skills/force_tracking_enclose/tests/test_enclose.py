@@ -67,6 +67,7 @@ PATH = "step_m: 0.01\nwaypoints_m: [[0, 0], [-0.05, -0.07]]\n"  # down and left:
 
 
 def enclose(method: str, demo: str, **params) -> dict:
+    params.setdefault("force_limit_px", 25.0)  # the stiffer strip pulls ~11 px on the nominal path; markers saturate at 30
     return {"skill": "force_tracking_enclose", "params": {"method": method, "demo": demo, **params},
             "inputs": {"x_grasp": "{grasp}"},
             "outputs": {"trajectory": "{trajectory}", "forces": "{forces}", "peak_force_px": "{peak}"}}
@@ -138,7 +139,7 @@ def test_tracking_follows_the_demonstration_force_on_a_stiffer_strip(learned, tm
     d, n_points, report = learned
     assert n_points >= 40 and report.train_rmse_n < 0.5  # the grid was swept and N_o fits it
     demo = np.load(d / "demo.npz")["F_d"]
-    stiff = strip_setup(tmp_path / "stiff", 5e5)
+    stiff = strip_setup(tmp_path / "stiff", 3.5e5)
     errs = {}
     for method in ("fixed", "tracking"):
         py_trees.blackboard.Blackboard.clear()
@@ -148,7 +149,7 @@ def test_tracking_follows_the_demonstration_force_on_a_stiffer_strip(learned, tm
         F = np.array(res.outputs["forces"])
         errs[method] = float(np.linalg.norm(F - demo, axis=1)[6:].mean())  # after Eq. 3's first 6 points
     print("force-tracking error vs the demonstration (px):", errs, "D points:", n_points)
-    assert errs["tracking"] < 0.7 * errs["fixed"], errs  # measured here: 0.34 vs 0.68 px
+    assert errs["tracking"] < 0.7 * errs["fixed"], errs  # measured here: 0.62 vs 1.17 px
 
 
 def test_gradient_baseline_corrects_by_local_exploration(learned, tmp_path, vtbt_harness):
@@ -156,7 +157,7 @@ def test_gradient_baseline_corrects_by_local_exploration(learned, tmp_path, vtbt
     It needs no dataset; it tracks the demonstration force better than the nominal path does."""
     d, _, _ = learned
     demo = np.load(d / "demo.npz")["F_d"]
-    stiff = strip_setup(tmp_path / "stiff", 5e5)
+    stiff = strip_setup(tmp_path / "stiff", 3.5e5)
     res = vtbt_harness.run_tree(grasp_then(enclose("gradient", str(d / "demo.npz"))), robot=stiff, max_time_s=120)
     assert res.status == "SUCCESS", res.reason
     F = np.array(res.outputs["forces"])
