@@ -32,7 +32,7 @@ import numpy as np
 from vtbt.commands import register_command
 from vtbt.errors import VtbtError
 
-from .collect import TREE, run_tree, search_line_moved, write_atomic
+from .collect import TREE, run_tree, search_line_moved, walk_node, write_atomic
 from .demo import resolve
 
 SHIRTS = ["medium", "soft_small", "soft_large", "stiff_small", "stiff_large"]
@@ -41,30 +41,6 @@ METHODS = {"proposed": "tracking", "fixed": "fixed"}
 
 def _setup(shirt: str) -> str:
     return "robots/tshirt_hanging/" + ("setup.yaml" if shirt == "medium" else f"{shirt}.yaml")
-
-
-def _find(node: Any, name: str) -> dict | None:
-    if isinstance(node, dict):
-        if node.get("name") == name and "skill" in node:
-            return node
-        children = node.values()
-    elif isinstance(node, list):
-        children = node
-    else:
-        return None
-    for c in children:
-        hit = _find(c, name)
-        if hit is not None:
-            return hit
-    return None
-
-
-def walk_node(doc: dict) -> dict:
-    """The tree's enclosing motion: the skill node named ``walk``."""
-    walk = _find(doc["root"], "walk")
-    if walk is None:
-        raise VtbtError(f"{TREE}: no skill node named 'walk' (the enclosing motion)")
-    return walk
 
 
 def tree_for(doc: dict, method: str, search_dz: float) -> dict:

@@ -52,6 +52,30 @@ def _grasp_part(search_z: float | None) -> tuple[dict[str, Any], list[dict[str, 
     return bb, steps[: names.index(GRASPED) + 1], tick
 
 
+def _find(node: Any, name: str) -> dict | None:
+    if isinstance(node, dict):
+        if node.get("name") == name and "skill" in node:
+            return node
+        children = node.values()
+    elif isinstance(node, list):
+        children = node
+    else:
+        return None
+    for c in children:
+        hit = _find(c, name)
+        if hit is not None:
+            return hit
+    return None
+
+
+def walk_node(doc: dict) -> dict:
+    """The tree's enclosing motion: the skill node named ``walk``."""
+    walk = _find(doc["root"], "walk")
+    if walk is None:
+        raise VtbtError(f"{TREE}: no skill node named 'walk' (the enclosing motion)")
+    return walk
+
+
 def tree_force_limit() -> float:
     """The task tree's shear limit (its enclosing walk's ``force_limit_px``): the demonstration and
     D are walked under the limit the task itself will run with."""
@@ -59,22 +83,10 @@ def tree_force_limit() -> float:
 
     from .demo import resolve
 
-    def find(node: Any) -> Any:
-        if isinstance(node, dict):
-            if node.get("skill") == "force_tracking_enclose":
-                return node
-            node = list(node.values())
-        if isinstance(node, list):
-            for c in node:
-                hit = find(c)
-                if hit is not None:
-                    return hit
-        return None
-
-    walk = find(yaml.safe_load(resolve(TREE).read_text()))
-    if walk is None or "force_limit_px" not in walk.get("params", {}):
-        raise VtbtError(f"{TREE}: no force_tracking_enclose step with a force_limit_px param")
-    return float(walk["params"]["force_limit_px"])
+    params = walk_node(yaml.safe_load(resolve(TREE).read_text())).get("params", {})
+    if "force_limit_px" not in params:
+        raise VtbtError(f"{TREE}: the enclosing walk has no force_limit_px param")
+    return float(params["force_limit_px"])
 
 
 SEARCH_LINE = ("ready", "search_left", "search_right", "wide_left", "wide_right")  # the tree's search-line poses
@@ -233,12 +245,13 @@ def _along_shifted_demo(ns: argparse.Namespace) -> tuple[np.ndarray, np.ndarray,
                             f"seed {ns.seed} on {ns.robot}{' at another search height' if ns.search_z is not None else ''}"
                             " - pass --no-demo (and a zero shift in --shifts) or a matching demonstration")
     bb0, steps, tick = _grasp_part(ns.search_z)
+    limit = tree_force_limit()
 
     def walk(shift: tuple[float, float]) -> dict[str, Any]:
         tree = steps + [
             {"name": "walk_or_stop", "fallback": [
                 {"skill": "force_tracking_enclose", "name": "walk_shifted",
-                 "params": {"method": "fixed", "demo": ns.demo, "offset_m": list(shift), "force_limit_px": tree_force_limit(),
+                 "params": {"method": "fixed", "demo": ns.demo, "offset_m": list(shift), "force_limit_px": limit,
                             "rpy_deg": TOOL, "timeout_s": 400.0},
                  "inputs": {"x_grasp": "{x_grasp}"}, "outputs": {"forces": "{forces}", "trajectory": "{trajectory}"}},
                 {"skill": "log", "name": "stopped", "params": {"message": "walk stopped (limit or blocked)"}}]},
