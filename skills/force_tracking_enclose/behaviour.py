@@ -51,7 +51,8 @@ def tracker_options(params: dict[str, Any]) -> dict[str, Any]:
 
     above = float(get("above_px"))
     return {"affine": bool(get("affine")), "min_force_n": float(get("min_force_px")),
-            "informative_only": bool(get("fit_informative_only")), "prior_points": float(get("prior_points")),
+            "informative_only": bool(get("fit_informative_only")), "count_expected": bool(get("count_expected")),
+            "prior_points": float(get("prior_points")),
             "horizon": int(get("horizon")), "max_step_m": float(get("max_step_m")), "forget": float(get("forget")),
             "max_shift_m": float(get("max_shift_m")), "above_px": None if above < 0 else above}
 
@@ -79,6 +80,9 @@ class ForceTrackingEnclose(StepwiseSkill):
         "fit_informative_only": Param("bool", False, "tracking: Eq. 3 fits only the readings above min_force_px, and "
                                       "the path is not shifted before there are 6 of them (the paper shifts it through "
                                       "the uncorrected field meanwhile)"),
+        "count_expected": Param("bool", False, "tracking: a reading also counts as evidence for Eq. 3 where the field "
+                                "expected more than min_force_px (a shirt that pulls less than the field reads little "
+                                "there; the paper counts readings only)"),
         "prior_points": Param("float", 0.0, "tracking: ridge of Eq. 3 towards the uncorrected field, worth this many "
                               "readings (0: the paper's plain least squares)", range=(0.0, None)),
         "horizon": Param("int", 0, "tracking: Eq. 4 over this many next waypoints (0: all that remain, the paper)",

@@ -116,7 +116,8 @@ def train_field(X: np.ndarray, F: np.ndarray, *, epochs: int = 1500, lr: float =
 
 def fit_affine(No: TactileField, X_run: np.ndarray, F_run: np.ndarray, *, min_points: int = 6,
                min_force_n: float = 0.2, nominal: np.ndarray | None = None, informative_only: bool = False,
-               prior_points: float = 0.0, forget: float = 1.0) -> tuple[np.ndarray, np.ndarray, bool]:
+               prior_points: float = 0.0, forget: float = 1.0,
+               count_expected: bool = False) -> tuple[np.ndarray, np.ndarray, bool]:
     """Eq. 3. Returns (A, b, active); inactive (identity) until enough informative measurements.
 
     ``nominal``: ``N_o(X_run)`` if the caller already has it (the tracker keeps it per waypoint).
@@ -126,12 +127,18 @@ def fit_affine(No: TactileField, X_run: np.ndarray, F_run: np.ndarray, *, min_po
     are otherwise fitted to noise.
     ``forget``: the weight of a reading falls by this factor per newer one (1: all alike, the paper):
     a shirt that pulls harder than the field only on part of the path is corrected while it does.
+    ``count_expected``: a reading is also evidence where the field expected more than ``min_force_n``
+    (a shirt that pulls less than the field shows it by reading little where N_o expects much).
     """
     X_run, F_run = np.asarray(X_run, float), np.asarray(F_run, float)
-    strong = np.linalg.norm(F_run, axis=1) > min_force_n if len(F_run) else np.zeros(0, bool)
-    if int(strong.sum()) < min_points:
+    if not len(F_run):
         return np.eye(2), np.zeros(2), False
     P = No.numpy(X_run) if nominal is None else np.asarray(nominal, float)  # nominal predictions
+    strong = np.linalg.norm(F_run, axis=1) > min_force_n
+    if count_expected:
+        strong |= np.linalg.norm(P, axis=1) > min_force_n
+    if int(strong.sum()) < min_points:
+        return np.eye(2), np.zeros(2), False
     if informative_only:
         P, F_run = P[strong], F_run[strong]
     wt = forget ** np.arange(len(P) - 1, -1, -1, dtype=float)  # the newest reading weighs 1
@@ -229,20 +236,22 @@ class ForceTracker:
     and ``prior_points`` (see :func:`fit_affine`), ``horizon`` (Eq. 4 over the next waypoints
     only, not the whole remainder: far points lie where D has no samples and the field
     extrapolates), ``max_step_m`` (how much the shift may change per waypoint), ``max_shift_m`` (how far
-    it may go in all: where D has samples), ``forget`` and ``above_px`` (see :func:`shift_trajectory`).
+    it may go in all: where D has samples), ``forget`` and ``count_expected`` (see :func:`fit_affine`) and
+    ``above_px`` (see :func:`shift_trajectory`).
     """
 
     def __init__(self, No: TactileField, X_d: np.ndarray, F_d: np.ndarray, *, affine: bool = False,
                  min_points: int = 6, min_force_n: float = 0.2, iters: int = 8, max_step_m: float = 0.01,
                  informative_only: bool = False, prior_points: float = 0.0, horizon: int = 0,
-                 forget: float = 1.0, max_shift_m: float = 0.1, above_px: float | None = None):
+                 forget: float = 1.0, max_shift_m: float = 0.1, above_px: float | None = None,
+                 count_expected: bool = False):
         self.No, self.X_d, self.F_d = No, np.asarray(X_d, float), np.asarray(F_d, float)
         self.affine, self.min_points, self.min_force_n, self.iters = affine, min_points, min_force_n, iters
         self.max_step_m = max_step_m  # a fit on the first few, nearly equal readings is ill-conditioned
         # and once moved the arm 5+ cm in one step (saturating the pad)
         self.informative_only, self.prior_points, self.horizon = informative_only, prior_points, horizon
         self.forget, self.max_shift_m = forget, max_shift_m  # the shift stays where D has samples
-        self.above_px = above_px
+        self.above_px, self.count_expected = above_px, count_expected
         self.X_run: list[np.ndarray] = []
         self.F_run: list[np.ndarray] = []
         self.P_run: list[np.ndarray] = []  # N_o at each visited waypoint
@@ -269,7 +278,8 @@ class ForceTracker:
         self.A, self.b, self.active = fit_affine(self.No, np.array(self.X_run), np.array(self.F_run),
                                                  min_points=self.min_points, min_force_n=self.min_force_n,
                                                  nominal=np.array(self.P_run), informative_only=self.informative_only,
-                                                 prior_points=self.prior_points, forget=self.forget)
+                                                 prior_points=self.prior_points, forget=self.forget,
+                                                 count_expected=self.count_expected)
         if not self.active and self.informative_only:
             return self.M @ self.X_d[t + 1] + self.w  # no evidence yet: keep the path as it is
         end = self.steps if self.horizon <= 0 else min(self.steps, t + 1 + self.horizon)

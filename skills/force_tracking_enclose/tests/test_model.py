@@ -143,3 +143,29 @@ def test_algorithm_2_tracks_the_demonstrated_forces_better_than_fixed_positions(
     fixed = np.linalg.norm(true_field(X_d) - F_d, axis=1)
     assert tracker.active  # Eq. 3 switched on after six informative points
     assert np.mean(errs[8:]) < 0.6 * np.mean(fixed[8:]), (np.mean(errs[8:]), np.mean(fixed[8:]))
+
+
+def test_algorithm_2_counting_expected_pulls_corrects_a_shirt_that_pulls_less(nominal):
+    """A slacker shirt reads little where N_o expects much; with only its own strong readings as
+    evidence (informative_only) Eq. 3 starts late and the path is hardly corrected."""
+    No, _, _ = nominal
+    X_d, F_d = demo(No)
+    true_field = lambda X: 0.6 * No.numpy(np.atleast_2d(X))  # noqa: E731
+
+    def walk(**options):
+        tracker = ForceTracker(No, X_d, F_d, min_force_n=1.0, informative_only=True, **options)
+        x, errs, first = tracker.first_waypoint(), [], None
+        for t in range(tracker.steps):
+            F = true_field(x)[0]
+            errs.append(np.linalg.norm(F - F_d[t]))
+            x = tracker.next_waypoint(t, x, F)
+            first = t if first is None and tracker.active else first
+            if x is None:
+                break
+        return first, float(np.mean(errs[8:]))
+
+    fixed = float(np.linalg.norm(true_field(X_d) - F_d, axis=1)[8:].mean())
+    first_read, err_read = walk()
+    first_both, err_both = walk(count_expected=True)
+    assert first_both < first_read  # measured: waypoint 13 vs 17
+    assert err_both < 0.9 * fixed and err_both < 0.9 * err_read, (err_both, err_read, fixed)  # 0.78 vs 0.93, 0.92
