@@ -71,7 +71,8 @@ root:
                   demo: skills/force_tracking_enclose/data/demo_medium.npz
                   field: skills/force_tracking_enclose/data/field_medium.pt
                   rpy_deg: [0.0, 90.0, 0.0]
-                  force_limit_px: 14.0       # ~14 N: stop before the pinch (2 x 0.8 x 10 N = 16 N) lets the shirt slip out
+                  force_limit_px: 14.0       # protects the gel; it does not catch a slip of the pinch (2 x 0.8 x 10 N = 16 N):
+                                             # measured, the mean read 3-7 px at 13-16 N (markers saturate where the shirt covers little of the gel)
                   # Algorithm 2 as the station needs it (the paper's defaults in vtbt skills force_tracking_enclose):
                   min_force_px: 1.5        # the grasp alone reads 0.2-0.6 px: only a rising shear is evidence for Eq. 3
                   fit_informative_only: true
