@@ -127,19 +127,27 @@ def test_eq4_above_only_moves_a_path_that_pulls_harder_and_leaves_one_that_pulls
     assert np.linalg.norm(w_stiff) > 1e-3 and after < 0.9 * before, (before, after)  # measured: 1.03 -> 0.83 px
 
 
+def closed_loop(tracker: ForceTracker, true_field, F_d: np.ndarray) -> tuple[list[float], int | None]:
+    """Walk ``tracker`` on a shirt whose shear is ``true_field``: the force error at each waypoint,
+    and the waypoint where Eq. 3 switched on (None: never)."""
+    x, errs, first = tracker.first_waypoint(), [], None
+    for t in range(tracker.steps):
+        F = true_field(x)[0]
+        errs.append(np.linalg.norm(F - F_d[t]))
+        x = tracker.next_waypoint(t, x, F)
+        first = t if first is None and tracker.active else first
+        if x is None:
+            break
+    return errs, first
+
+
 def test_algorithm_2_tracks_the_demonstrated_forces_better_than_fixed_positions(nominal):
     No, _, _ = nominal
     X_d, F_d = demo(No)
     A, b = np.array([[1.2, 0.1], [0.0, 0.9]]), np.array([0.9, -0.4])
     true_field = lambda X: No.numpy(np.atleast_2d(X)) @ A.T + b  # noqa: E731 - the new shirt
     tracker = ForceTracker(No, X_d, F_d)
-    x, errs = tracker.first_waypoint(), []
-    for t in range(tracker.steps):
-        F = true_field(x)[0]
-        errs.append(np.linalg.norm(F - F_d[t]))
-        x = tracker.next_waypoint(t, x, F)
-        if x is None:
-            break
+    errs, _ = closed_loop(tracker, true_field, F_d)
     fixed = np.linalg.norm(true_field(X_d) - F_d, axis=1)
     assert tracker.active  # Eq. 3 switched on after six informative points
     assert np.mean(errs[8:]) < 0.6 * np.mean(fixed[8:]), (np.mean(errs[8:]), np.mean(fixed[8:]))
@@ -154,14 +162,7 @@ def test_algorithm_2_counting_expected_pulls_corrects_a_shirt_that_pulls_less(no
 
     def walk(**options):
         tracker = ForceTracker(No, X_d, F_d, min_force_n=1.0, informative_only=True, **options)
-        x, errs, first = tracker.first_waypoint(), [], None
-        for t in range(tracker.steps):
-            F = true_field(x)[0]
-            errs.append(np.linalg.norm(F - F_d[t]))
-            x = tracker.next_waypoint(t, x, F)
-            first = t if first is None and tracker.active else first
-            if x is None:
-                break
+        errs, first = closed_loop(tracker, true_field, F_d)
         return first, float(np.mean(errs[8:]))
 
     fixed = float(np.linalg.norm(true_field(X_d) - F_d, axis=1)[8:].mean())
