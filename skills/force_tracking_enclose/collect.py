@@ -76,9 +76,10 @@ def walk_node(doc: dict) -> dict:
     return walk
 
 
-def tree_force_limit() -> float:
-    """The task tree's shear limit (its enclosing walk's ``force_limit_px``): the demonstration and
-    D are walked under the limit the task itself will run with."""
+def tree_walk_params() -> dict[str, Any]:
+    """What the demonstration and D take from the task tree's enclosing walk: its shear limit
+    (``force_limit_px``, required: they are walked under the limit the task runs with) and the
+    plane it walks in (``plane_y``, default 0): the shirt reads other shear in another plane."""
     import yaml
 
     from .demo import resolve
@@ -86,7 +87,7 @@ def tree_force_limit() -> float:
     params = walk_node(yaml.safe_load(resolve(TREE).read_text())).get("params", {})
     if "force_limit_px" not in params:
         raise VtbtError(f"{TREE}: the enclosing walk has no force_limit_px param")
-    return float(params["force_limit_px"])
+    return {"force_limit_px": float(params["force_limit_px"]), "plane_y": float(params.get("plane_y", 0.0))}
 
 
 SEARCH_LINE = ("ready", "search_left", "search_right", "wide_left", "wide_right")  # the tree's search-line poses
@@ -153,7 +154,7 @@ def collect_demo(argv: list[str]) -> int:
     bb0, steps, tick = _grasp_part(ns.search_z)
     steps = steps + [
         {"skill": "force_tracking_enclose", "name": "walk_taught_path",
-         "params": {"method": "fixed", "demo": ns.path, "force_limit_px": tree_force_limit(), "rpy_deg": TOOL, "timeout_s": 400.0},
+         "params": {"method": "fixed", "demo": ns.path, **tree_walk_params(), "rpy_deg": TOOL, "timeout_s": 400.0},
          "inputs": {"x_grasp": "{x_grasp}"},
          "outputs": {"forces": "{forces}", "trajectory": "{trajectory}", "x_end": "{x_end}"}},
         {"skill": "open_gripper", "name": "release"},
@@ -245,13 +246,13 @@ def _along_shifted_demo(ns: argparse.Namespace) -> tuple[np.ndarray, np.ndarray,
                             f"seed {ns.seed} on {ns.robot}{' at another search height' if ns.search_z is not None else ''}"
                             " - pass --no-demo (and a zero shift in --shifts) or a matching demonstration")
     bb0, steps, tick = _grasp_part(ns.search_z)
-    limit = tree_force_limit()
+    walked = tree_walk_params()
 
     def walk(shift: tuple[float, float]) -> dict[str, Any]:
         tree = steps + [
             {"name": "walk_or_stop", "fallback": [
                 {"skill": "force_tracking_enclose", "name": "walk_shifted",
-                 "params": {"method": "fixed", "demo": ns.demo, "offset_m": list(shift), "force_limit_px": limit,
+                 "params": {"method": "fixed", "demo": ns.demo, "offset_m": list(shift), **walked,
                             "rpy_deg": TOOL, "timeout_s": 400.0},
                  "inputs": {"x_grasp": "{x_grasp}"}, "outputs": {"forces": "{forces}", "trajectory": "{trajectory}"}},
                 {"skill": "log", "name": "stopped", "params": {"message": "walk stopped (limit or blocked)"}}]},
@@ -298,7 +299,7 @@ def _grid_sweep(ns: argparse.Namespace) -> tuple[np.ndarray, np.ndarray, list[fl
         {"skill": "tactile_field_scan", "name": "sweep_grid",
          "params": {"step_m": ns.step, "left_m": ns.left, "below_m": 0.02, "top_z_m": ns.top_z, "rpy_deg": TOOL,
                     "clear_x_m": ns.clear_x, "free_top_z_m": ns.free_top_z, "timeout_s": 3400.0,
-                    "force_limit_px": tree_force_limit()},  # rows end at stop_px; a jump past the task's limit ends the sweep
+                    **tree_walk_params()},  # rows end at stop_px; a jump past the task's limit ends the sweep
          "inputs": {"x_grasp": "{x_grasp}"}, "outputs": {"X": "{X}", "F": "{F}"}},
         {"skill": "open_gripper", "name": "release"},
     ]

@@ -51,3 +51,33 @@ def test_walks_and_the_demonstration_make_one_dataset(tmp_path, monkeypatch):
     assert len(X) == len(X_d) + 6
     assert np.allclose(X[len(X_d)], [0.03, 0.0]) and np.allclose(X[-1], [-0.02, -0.03])  # relative to the grasp
     assert [w["shift_m"] for w in meta["walks"]] == [[0.0, 0.0], [0.03, 0.0], [0.0, -0.03]]
+
+
+def test_the_walks_take_the_task_trees_limit_and_plane(tmp_path, monkeypatch):
+    """D and the demonstration are walked as the task walks: another plane reads other shear."""
+    import yaml
+
+    from skills.force_tracking_enclose import collect
+
+    from skills.force_tracking_enclose.demo import resolve
+
+    doc = yaml.safe_load(resolve(collect.TREE).read_text())
+    walk = collect.walk_node(doc)
+    walk["params"].update(force_limit_px=9.5, plane_y=0.021)
+    tree = tmp_path / "tree.yaml"
+    tree.write_text(yaml.safe_dump(doc))
+    monkeypatch.setattr(collect, "TREE", str(tree))
+    assert collect.tree_walk_params() == {"force_limit_px": 9.5, "plane_y": 0.021}
+    seen = []
+
+    def fake_run(doc, robot, seed, max_time_s):
+        seen.append(doc["root"]["sequence"][-2]["fallback"][0])
+        return 0, {"x_grasp": [0.7, -0.03, 0.46], "trajectory": [[0.73, 0.46]], "forces": [[0.5, 0.0]]}, ""
+
+    monkeypatch.setattr(collect, "run_tree", fake_run)
+    assert collect.collect_field(["--shifts", "0.03,0", "--no-demo", "--out", str(tmp_path / "D.npz")]) == 0
+    assert seen[0]["params"]["plane_y"] == 0.021 and seen[0]["params"]["force_limit_px"] == 9.5
+    del walk["params"]["force_limit_px"]
+    tree.write_text(yaml.safe_dump(doc))
+    with pytest.raises(VtbtError, match="force_limit_px"):
+        collect.tree_walk_params()
