@@ -71,6 +71,8 @@ root:
                   demo: skills/force_tracking_enclose/data/demo_medium.npz
                   field: skills/force_tracking_enclose/data/field_medium.pt
                   rpy_deg: [0.0, 90.0, 0.0]
+                  plane_y: 0.015             # 1.5 cm behind the hanger plane: the collar's back layer must pass behind the free tip
+                                             # (measured on seeds 0-3: the fixed path hangs 2 here; the tracker 1, here as at y = 0)
                   force_limit_px: 14.0       # protects the gel; it does not catch a slip of the pinch (2 x 0.8 x 10 N = 16 N):
                                              # measured, the mean read 3-7 px at 13-16 N (markers saturate where the shirt covers little of the gel)
                   # Algorithm 2 as the station needs it (the paper's defaults in vtbt skills force_tracking_enclose):
@@ -82,7 +84,7 @@ root:
                   max_step_m: 0.02
                   max_shift_m: 0.03        # D's walks are shifted +-3 cm: beyond, the field extrapolates
                   above_px: 3.0            # move the path only to pull less than the demonstration, and only where the
-                                           # field predicts 3 px over it: ~6x its validation RMSE (0.46 px), so its own error does not move it
+                                           # field predicts 3 px over it: ~6x its validation RMSE (0.52 px), so its own error does not move it
                   timeout_s: 300.0
                 inputs: {x_grasp: "{x_grasp}"}
                 outputs: {peak_force_px: "{peak_force_px}", trajectory: "{trajectory}", forces: "{forces}", x_end: "{x_end}"}

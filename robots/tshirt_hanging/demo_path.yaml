@@ -1,6 +1,6 @@
 # The demonstration path for the medium shirt: the polyline a person guides the gripper along (the
-# T-shirt paper teaches it in admittance mode), relative to the grasp point, in the hanger plane
-# (dx, dz in m; the free hanger tip is to the left, -x).
+# T-shirt paper teaches it in admittance mode), relative to the grasp point, in the walk's plane
+# (parallel to the hanger's, at the tree's plane_y; dx, dz in m; the free hanger tip is to the left, -x).
 # From a grasp on the left edge at the search line (about 20 cm right of the free tip) the collar
 # is drawn left and up to the tip's side (the shirt stretches: ~13 N at the pinch on the medium
 # shirt), lifted well above it (the shoulder must clear the arm) and carried back over it, so

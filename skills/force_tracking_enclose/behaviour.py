@@ -1,5 +1,5 @@
 """The enclosing motion (T-shirt paper, Sec. III-D/E and IV-C): the arm, holding the shirt, walks a
-trajectory in the hanger plane one waypoint at a time and reads the pad's shear at each.
+trajectory in a plane parallel to the hanger's, one waypoint at a time, and reads the pad's shear at each.
 
 Three ways to choose the next waypoint, one skill so that all three see the same robot, the same
 sensor and the same safety limit:
@@ -94,9 +94,14 @@ class ForceTrackingEnclose(StepwiseSkill):
                           "than the demonstration by more than this (px); -1: both ways, the paper", range=(-1.0, None)),
         "forget": Param("float", 1.0, "tracking: Eq. 3 weighs each reading this much less per newer one (1: all "
                         "alike, the paper)", range=(0.05, 1.0)),
+        "rebase": Param("bool", False, "tracking and gradient: compare the shear with the demonstration's relative to "
+                        "the grasp - each reading is shifted by what the demonstration read at the grasp minus what "
+                        "this grasp reads there (a pinch that presses the gel unevenly offsets every reading; the "
+                        "limit and the recorded forces stay the pad's own)"),
         "rpy_deg": Param("vec3", [0.0, 0.0, 0.0], "tool orientation held through the motion"),
-        "plane_y": Param("float", 0.0, "the hanger plane (world y, m): the walk draws the collar in it, so that its "
-                         "two sides pass either side of the free tip", range=(None, None)),
+        "plane_y": Param("float", 0.0, "the walk's plane (world y, m; the paper walks in the hanger's): the shirt hangs "
+                         "only if the collar's back layer passes behind the free tip and its front layer in front, "
+                         "so a station may walk a little behind the hanger plane", range=(None, None)),
         "speed_m_s": Param("float", 0.05, "speed between waypoints", range=(0.001, 0.5)),
         "settle_s": Param("float", 0.15, "wait at each waypoint before reading the pad", range=(0.0, None)),
         "force_limit_px": Param("float", 10.0, "abort above this mean marker displacement", range=(0.0, None)),
@@ -108,7 +113,7 @@ class ForceTrackingEnclose(StepwiseSkill):
         "x_grasp": Port("vec3", "where the shirt was grasped (world, m): the trajectory is relative to it"),
     }
     outputs = {
-        "trajectory": Port("list", "waypoints reached, world (x, z) in the hanger plane"),
+        "trajectory": Port("list", "waypoints reached, world (x, z) in the walk's plane"),
         "forces": Port("list", "shear proxy measured at each waypoint (px)"),
         "peak_force_px": Port("float", "largest shear proxy seen"),
         "x_end": Port("vec3", "the last waypoint reached (world, m): where the shirt is let go"),
@@ -171,14 +176,16 @@ class ForceTrackingEnclose(StepwiseSkill):
         for t in range(len(self.X_d)):
             yield from self._go(x)
             self._record(x)
+            if t == 0:
+                self.base = self.F - self.F_d[0] if self.p["rebase"] else np.zeros(2)
             if t + 1 == len(self.X_d):
                 break
             if method == "fixed":
                 x = self.X_d[t + 1] + offset
             elif method == "tracking":
-                x = tracker.next_waypoint(t, x, self.F)
+                x = tracker.next_waypoint(t, x, self.F - self.base)
             else:
-                target = yield from self._gradient_step(x, self.F, self.F_d[t + 1])
+                target = yield from self._gradient_step(x, self.F - self.base, self.F_d[t + 1])
                 w = w + np.clip(target - self.X_d[t + 1] - w, -0.02, 0.02)  # no more than 2 cm a step
                 x = self.X_d[t + 1] + w
 
@@ -197,7 +204,7 @@ class ForceTrackingEnclose(StepwiseSkill):
         yield from self._go(x)  # back, and a fresh reading
         # damped least squares: a direction the pad barely feels gets no wild step
         lam = (self.p["damping_px_per_m"]) ** 2
-        step = J.T @ np.linalg.solve(J @ J.T + lam * np.eye(2), F_goal - self.F)
+        step = J.T @ np.linalg.solve(J @ J.T + lam * np.eye(2), F_goal - (self.F - self.base))
         return x + step
 
     def stop_motion(self, reason: str) -> None:

@@ -177,15 +177,15 @@ def bench_hanging(argv: list[str]) -> int:
     ap.add_argument("--jobs", type=int, default=2, help="runs simulated at once")
     ap.add_argument("--out", default="bench/hanging", help="folder for results.json, table1.txt, fig10_*.png")
     ns = ap.parse_args(argv)
+    from .behaviour import ForceTrackingEnclose, tracker_options
+
     doc = yaml.safe_load(resolve(TREE).read_text())
     walk = walk_node(doc)
     demo, field = walk["params"]["demo"], walk["params"]["field"]
-    limit = float(walk["params"].get("force_limit_px", 10.0))
+    limit = float(walk["params"].get("force_limit_px", ForceTrackingEnclose.params["force_limit_px"].default))  # the walk's own
     resolve(demo), resolve(field)  # fail now, not after an hour of runs
     out = Path(ns.out)
     out.mkdir(parents=True, exist_ok=True)
-
-    from .behaviour import tracker_options
 
     compute = step_compute_ms(demo, field, tracker_options(walk["params"]))
     print(f"tracking update (Eq. 3 + Eq. 4): median {compute['median_ms']:.2f} ms, p90 {compute['p90_ms']:.2f} ms "

@@ -170,7 +170,7 @@ def collect_demo(argv: list[str]) -> int:
               file=sys.stderr)
         return 1
     F_d = np.asarray(bb["forces"], float)
-    meta = {"command": "vtbt collect tshirt-demo " + shlex.join(argv), "robot": ns.robot, "seed": ns.seed,
+    meta = {"command": "vtbt collect tshirt-demo " + shlex.join(argv), "robot": ns.robot, "seed": ns.seed, "walk": tree_walk_params(),
             "x_grasp": list(map(float, bb["x_grasp"]))}
     _save(ns.out, {"X_d": X_d, "F_d": F_d}, meta)
     print(f"{ns.out}: {len(X_d)} waypoints, peak shear {np.linalg.norm(F_d, axis=1).max():.2f} px, shirt hung")
@@ -215,7 +215,7 @@ def collect_field(argv: list[str]) -> int:
     ap.add_argument("--free-top-z", type=float, default=0.77, help="grid: upper boundary past the tip (m)")
     ap.add_argument("--out", default="skills/force_tracking_enclose/data/field_medium_D.npz")
     ns = ap.parse_args(argv)
-    meta = {"command": "vtbt collect tshirt-field " + shlex.join(argv), "robot": ns.robot, "seed": ns.seed,
+    meta = {"command": "vtbt collect tshirt-field " + shlex.join(argv), "robot": ns.robot, "seed": ns.seed, "walk": tree_walk_params(),
             "pattern": ns.pattern}
     if ns.pattern == "shifts":
         X, F, walks = _along_shifted_demo(ns)
@@ -245,8 +245,11 @@ def _along_shifted_demo(ns: argparse.Namespace) -> tuple[np.ndarray, np.ndarray,
             raise VtbtError(f"{ns.demo} was made with seed {made.get('seed')} on {made.get('robot')}; this D is for "
                             f"seed {ns.seed} on {ns.robot}{' at another search height' if ns.search_z is not None else ''}"
                             " - pass --no-demo (and a zero shift in --shifts) or a matching demonstration")
-    bb0, steps, tick = _grasp_part(ns.search_z)
     walked = tree_walk_params()
+    if not ns.no_demo and made.get("walk", walked)["plane_y"] != walked["plane_y"]:
+        raise VtbtError(f"{ns.demo} was walked in the plane y = {made['walk']['plane_y']:g} m; {TREE} walks in "
+                        f"y = {walked['plane_y']:g} m - remake the demonstration (vtbt collect tshirt-demo) or pass --no-demo")
+    bb0, steps, tick = _grasp_part(ns.search_z)
 
     def walk(shift: tuple[float, float]) -> dict[str, Any]:
         tree = steps + [

@@ -30,7 +30,7 @@ class TactileFieldScan(ForceTrackingEnclose):
         "arm": Param("str", "arm", "robot part that moves"),
         "pad": Param("str", "left_pad", "tactile part whose shear is recorded"),
         "rpy_deg": Param("vec3", [0.0, 0.0, 0.0], "tool orientation held through the sweep"),
-        "plane_y": Param("float", 0.0, "the hanger plane (world y, m)", range=(None, None)),
+        "plane_y": Param("float", 0.0, "the plane swept (world y, m): the one the task walks in", range=(None, None)),
         "step_m": Param("float", 0.01, "grid spacing (the paper: 1 cm)", range=(0.002, 0.1)),
         "left_m": Param("float", 0.3, "how far left of the grasp the grid may reach", range=(0.0, 1.0)),
         "below_m": Param("float", 0.02, "lower boundary below the grasp", range=(0.0, 0.5)),

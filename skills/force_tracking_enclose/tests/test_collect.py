@@ -81,3 +81,20 @@ def test_the_walks_take_the_task_trees_limit_and_plane(tmp_path, monkeypatch):
     tree.write_text(yaml.safe_dump(doc))
     with pytest.raises(VtbtError, match="force_limit_px"):
         collect.tree_walk_params()
+
+
+def test_a_demonstration_walked_in_another_plane_is_refused(tmp_path, monkeypatch):
+    import yaml
+
+    from skills.force_tracking_enclose import collect
+    from skills.force_tracking_enclose.demo import resolve
+
+    doc = yaml.safe_load(resolve(collect.TREE).read_text())
+    collect.walk_node(doc)["params"]["plane_y"] = 0.021
+    tree = tmp_path / "tree.yaml"
+    tree.write_text(yaml.safe_dump(doc))
+    monkeypatch.setattr(collect, "TREE", str(tree))
+    out = tmp_path / "D.npz"
+    with pytest.raises(VtbtError, match="walked in the plane"):
+        collect.collect_field(["--out", str(out)])
+    assert not out.exists()

@@ -167,3 +167,27 @@ def test_gradient_baseline_corrects_by_local_exploration(learned, tmp_path, vtbt
     err, err0 = (float(np.linalg.norm(x - demo, axis=1)[6:].mean()) for x in (F, F0))
     print("gradient vs fixed force-tracking error (px):", err, err0)
     assert err < err0, (err, err0)
+
+
+def test_rebase_compares_the_shear_relative_to_the_grasp(learned, tmp_path, vtbt_harness):
+    """A demonstration whose grasp read 3 px more than this one (a pinch pressing the gel
+    unevenly offsets every reading): on the same strip, the tracker chases the offset by moving the
+    path; with ``rebase`` it compares the shear relative to the grasp and stays much nearer the nominal
+    path (the field's own error still moves it a little)."""
+    d, _, _ = learned
+    with np.load(d / "demo.npz") as z:
+        X_d, F_d = z["X_d"], z["F_d"]
+    np.savez(tmp_path / "offset.npz", X_d=X_d, F_d=F_d + [3.0, 0.0])
+    strip = strip_setup(tmp_path / "s", 2e5)
+    off_path = {}
+    for rebase in (False, True):
+        py_trees.blackboard.Blackboard.clear()
+        res = vtbt_harness.run_tree(grasp_then(enclose("tracking", str(tmp_path / "offset.npz"), field=str(d / "field.pt"),
+                                                       rebase=rebase)), robot=strip, max_time_s=60)
+        assert res.status == "SUCCESS", (rebase, res.reason)
+        T = np.array(res.outputs["trajectory"]) - np.array(GRASP)[[0, 2]]
+        off_path[rebase] = float(np.linalg.norm(T - X_d[:len(T)], axis=1).max())
+        F = np.array(res.outputs["forces"])
+        assert abs(F[0][0] - F_d[0][0]) < 1.0  # the recorded forces stay the pad's own, not rebased
+    print("largest distance from the demonstration's path (m):", off_path)
+    assert off_path[False] > 2 * off_path[True], off_path  # measured: 3.4 cm vs 1.2 cm
