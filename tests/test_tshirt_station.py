@@ -107,7 +107,7 @@ def test_a_pinch_on_the_shirt_is_felt_and_held_and_open_fingers_hold_nothing(vtb
     assert lock.vertex >= 0
     for _ in range(20):  # the lock judges the step's solved contact forces, not scratch memory
         b.step()
-        assert np.isfinite(lock.force) and lock.force == pytest.approx(lock._pinch()[0])
+        assert np.isfinite(lock.force) and lock.force == pytest.approx(lock.pinch()[0])
 
     # lift the pinch 4 cm: the shirt, held below on the hanger, pulls the finger down; the gel's
     # shear says so, and the held patch stays at the pads (a soft lock let it stretch away)

@@ -151,7 +151,7 @@ class MujocoClothLock:
         n = across / max(float(np.linalg.norm(across)), 1e-9)
         return float(np.linalg.norm(total - (total @ n) * n))
 
-    def _pinch(self) -> tuple[float, np.ndarray | None]:
+    def pinch(self) -> tuple[float, np.ndarray | None]:
         """(smaller pad normal force on this flex, mean contact point) over the current contacts."""
         m, d = self.model, self.data
         force = [0.0, 0.0]
@@ -174,7 +174,7 @@ class MujocoClothLock:
         if self.n % self.every:
             return
         d = self.data
-        self.force, p = self._pinch()
+        self.force, p = self.pinch()
         if self.vertex >= 0:
             if self.release_gap_m is not None:  # released when the fingers open, not on a contact flicker
                 opened = self._pad_gap() > self.gap_at_lock + self.release_gap_m
