@@ -185,11 +185,11 @@ class ForceTrackingEnclose(StepwiseSkill):
             elif method == "tracking":
                 x = tracker.next_waypoint(t, x, self.F - self.base)
             else:
-                target = yield from self._gradient_step(x, self.F - self.base, self.F_d[t + 1])
+                target = yield from self._gradient_step(x, self.F_d[t + 1])
                 w = w + np.clip(target - self.X_d[t + 1] - w, -0.02, 0.02)  # no more than 2 cm a step
                 x = self.X_d[t + 1] + w
 
-    def _gradient_step(self, x: np.ndarray, F: np.ndarray, F_goal: np.ndarray) -> Iterator[Any]:
+    def _gradient_step(self, x: np.ndarray, F_goal: np.ndarray) -> Iterator[Any]:
         """Central differences along both axes (4 probes); the point where the local linear model
         F(x) ~ F + J (x' - x) gives the next desired force (least squares)."""
         h = self.p["explore_m"]

@@ -151,10 +151,11 @@ def collect_demo(argv: list[str]) -> int:
     ap.add_argument("--out", default="skills/force_tracking_enclose/data/demo_medium.npz")
     ns = ap.parse_args(argv)
     X_d = load_path(ns.path)
+    walked = tree_walk_params()
     bb0, steps, tick = _grasp_part(ns.search_z)
     steps = steps + [
         {"skill": "force_tracking_enclose", "name": "walk_taught_path",
-         "params": {"method": "fixed", "demo": ns.path, **tree_walk_params(), "rpy_deg": TOOL, "timeout_s": 400.0},
+         "params": {"method": "fixed", "demo": ns.path, **walked, "rpy_deg": TOOL, "timeout_s": 400.0},
          "inputs": {"x_grasp": "{x_grasp}"},
          "outputs": {"forces": "{forces}", "trajectory": "{trajectory}", "x_end": "{x_end}"}},
         {"skill": "open_gripper", "name": "release"},
@@ -170,7 +171,7 @@ def collect_demo(argv: list[str]) -> int:
               file=sys.stderr)
         return 1
     F_d = np.asarray(bb["forces"], float)
-    meta = {"command": "vtbt collect tshirt-demo " + shlex.join(argv), "robot": ns.robot, "seed": ns.seed, "walk": tree_walk_params(),
+    meta = {"command": "vtbt collect tshirt-demo " + shlex.join(argv), "robot": ns.robot, "seed": ns.seed, "walk": walked,
             "x_grasp": list(map(float, bb["x_grasp"]))}
     _save(ns.out, {"X_d": X_d, "F_d": F_d}, meta)
     print(f"{ns.out}: {len(X_d)} waypoints, peak shear {np.linalg.norm(F_d, axis=1).max():.2f} px, shirt hung")
@@ -215,20 +216,21 @@ def collect_field(argv: list[str]) -> int:
     ap.add_argument("--free-top-z", type=float, default=0.77, help="grid: upper boundary past the tip (m)")
     ap.add_argument("--out", default="skills/force_tracking_enclose/data/field_medium_D.npz")
     ns = ap.parse_args(argv)
-    meta = {"command": "vtbt collect tshirt-field " + shlex.join(argv), "robot": ns.robot, "seed": ns.seed, "walk": tree_walk_params(),
+    walked = tree_walk_params()
+    meta = {"command": "vtbt collect tshirt-field " + shlex.join(argv), "robot": ns.robot, "seed": ns.seed, "walk": walked,
             "pattern": ns.pattern}
     if ns.pattern == "shifts":
-        X, F, walks = _along_shifted_demo(ns)
+        X, F, walks = _along_shifted_demo(ns, walked)
         meta["walks"] = walks
         meta["x_grasp"] = next(w["x_grasp"] for w in walks if "x_grasp" in w)
     else:
-        X, F, meta["x_grasp"] = _grid_sweep(ns)
+        X, F, meta["x_grasp"] = _grid_sweep(ns, walked)
     _save(ns.out, {"X": X, "F": F}, meta)
     print(f"{ns.out}: {len(X)} points, shear up to {np.linalg.norm(F, axis=1).max():.2f} px")
     return 0
 
 
-def _along_shifted_demo(ns: argparse.Namespace) -> tuple[np.ndarray, np.ndarray, list[dict[str, Any]]]:
+def _along_shifted_demo(ns: argparse.Namespace, walked: dict[str, Any]) -> tuple[np.ndarray, np.ndarray, list[dict[str, Any]]]:
     """One episode per shift (the same seed: the same grasp), the path walked with the fixed method
     until its end or the pad's limit - a walk stopped at the limit keeps the points it measured,
     as the paper's region ends where the shear reaches the sensor's limit."""
@@ -245,7 +247,6 @@ def _along_shifted_demo(ns: argparse.Namespace) -> tuple[np.ndarray, np.ndarray,
             raise VtbtError(f"{ns.demo} was made with seed {made.get('seed')} on {made.get('robot')}; this D is for "
                             f"seed {ns.seed} on {ns.robot}{' at another search height' if ns.search_z is not None else ''}"
                             " - pass --no-demo (and a zero shift in --shifts) or a matching demonstration")
-    walked = tree_walk_params()
     if not ns.no_demo and made.get("walk", walked)["plane_y"] != walked["plane_y"]:
         raise VtbtError(f"{ns.demo} was walked in the plane y = {made['walk']['plane_y']:g} m; {TREE} walks in "
                         f"y = {walked['plane_y']:g} m - remake the demonstration (vtbt collect tshirt-demo) or pass --no-demo")
@@ -296,13 +297,13 @@ def _along_shifted_demo(ns: argparse.Namespace) -> tuple[np.ndarray, np.ndarray,
     return np.concatenate(X), np.concatenate(F), walks
 
 
-def _grid_sweep(ns: argparse.Namespace) -> tuple[np.ndarray, np.ndarray, list[float]]:
+def _grid_sweep(ns: argparse.Namespace, walked: dict[str, Any]) -> tuple[np.ndarray, np.ndarray, list[float]]:
     bb0, steps, tick = _grasp_part(ns.search_z)
     steps = steps + [
         {"skill": "tactile_field_scan", "name": "sweep_grid",
          "params": {"step_m": ns.step, "left_m": ns.left, "below_m": 0.02, "top_z_m": ns.top_z, "rpy_deg": TOOL,
                     "clear_x_m": ns.clear_x, "free_top_z_m": ns.free_top_z, "timeout_s": 3400.0,
-                    **tree_walk_params()},  # rows end at stop_px; a jump past the task's limit ends the sweep
+                    **walked},  # rows end at stop_px; a jump past the task's limit ends the sweep
          "inputs": {"x_grasp": "{x_grasp}"}, "outputs": {"X": "{X}", "F": "{F}"}},
         {"skill": "open_gripper", "name": "release"},
     ]

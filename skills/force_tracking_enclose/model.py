@@ -133,12 +133,14 @@ def fit_affine(No: TactileField, X_run: np.ndarray, F_run: np.ndarray, *, min_po
     X_run, F_run = np.asarray(X_run, float), np.asarray(F_run, float)
     if not len(F_run):
         return np.eye(2), np.zeros(2), False
-    P = No.numpy(X_run) if nominal is None else np.asarray(nominal, float)  # nominal predictions
+    P = None if nominal is None else np.asarray(nominal, float)  # nominal predictions
     strong = np.linalg.norm(F_run, axis=1) > min_force_n
     if count_expected:
+        P = No.numpy(X_run) if P is None else P
         strong |= np.linalg.norm(P, axis=1) > min_force_n
     if int(strong.sum()) < min_points:
         return np.eye(2), np.zeros(2), False
+    P = No.numpy(X_run) if P is None else P  # N_o only once there is enough evidence to fit
     if informative_only:
         P, F_run = P[strong], F_run[strong]
     wt = forget ** np.arange(len(P) - 1, -1, -1, dtype=float)  # the newest reading weighs 1

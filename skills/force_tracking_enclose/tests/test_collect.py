@@ -53,20 +53,29 @@ def test_walks_and_the_demonstration_make_one_dataset(tmp_path, monkeypatch):
     assert [w["shift_m"] for w in meta["walks"]] == [[0.0, 0.0], [0.03, 0.0], [0.0, -0.03]]
 
 
+def tree_walking(tmp_path, monkeypatch, **params):
+    """The task tree with its walk's params changed, put in collect's place: (the doc, its walk node, the file)."""
+    import yaml
+
+    from skills.force_tracking_enclose import collect
+    from skills.force_tracking_enclose.demo import resolve
+
+    doc = yaml.safe_load(resolve(collect.TREE).read_text())
+    walk = collect.walk_node(doc)
+    walk["params"].update(params)
+    tree = tmp_path / "tree.yaml"
+    tree.write_text(yaml.safe_dump(doc))
+    monkeypatch.setattr(collect, "TREE", str(tree))
+    return doc, walk, tree
+
+
 def test_the_walks_take_the_task_trees_limit_and_plane(tmp_path, monkeypatch):
     """D and the demonstration are walked as the task walks: another plane reads other shear."""
     import yaml
 
     from skills.force_tracking_enclose import collect
 
-    from skills.force_tracking_enclose.demo import resolve
-
-    doc = yaml.safe_load(resolve(collect.TREE).read_text())
-    walk = collect.walk_node(doc)
-    walk["params"].update(force_limit_px=9.5, plane_y=0.021)
-    tree = tmp_path / "tree.yaml"
-    tree.write_text(yaml.safe_dump(doc))
-    monkeypatch.setattr(collect, "TREE", str(tree))
+    doc, walk, tree = tree_walking(tmp_path, monkeypatch, force_limit_px=9.5, plane_y=0.021)
     assert collect.tree_walk_params() == {"force_limit_px": 9.5, "plane_y": 0.021}
     seen = []
 
@@ -84,16 +93,9 @@ def test_the_walks_take_the_task_trees_limit_and_plane(tmp_path, monkeypatch):
 
 
 def test_a_demonstration_walked_in_another_plane_is_refused(tmp_path, monkeypatch):
-    import yaml
-
     from skills.force_tracking_enclose import collect
-    from skills.force_tracking_enclose.demo import resolve
 
-    doc = yaml.safe_load(resolve(collect.TREE).read_text())
-    collect.walk_node(doc)["params"]["plane_y"] = 0.021
-    tree = tmp_path / "tree.yaml"
-    tree.write_text(yaml.safe_dump(doc))
-    monkeypatch.setattr(collect, "TREE", str(tree))
+    tree_walking(tmp_path, monkeypatch, plane_y=0.021)
     out = tmp_path / "D.npz"
     with pytest.raises(VtbtError, match="walked in the plane"):
         collect.collect_field(["--out", str(out)])
