@@ -4,7 +4,10 @@ margin means the hole is wide open when the tip goes in.
 
 It is a measurement, not a control: run it beside the enclosing motion (``parallel`` with
 ``success: one``); it stays RUNNING and writes ``margin_m`` once, when the tool first reaches
-``height_m`` (default: the free tip's height). Ground truth only (simulation, or motion capture).
+``height_m`` (default: the free tip's height). From then on, every tick, it also writes where the
+collar's two layers pass the free arm (``collar_layers_m``) and ``straddles``
+(the arm between them): when the walk ends and halts it, they hold the collar as the shirt is let
+go. Ground truth only (simulation, or motion capture).
 """
 
 from __future__ import annotations
@@ -15,7 +18,7 @@ from py_trees.common import Status
 from skills.common.motion import PartSkill
 from vtbt.bt.ports import Param, Port
 from vtbt.bt.registry import register_skill
-from vtbt.perception.enclosure import safety_margin
+from vtbt.perception.enclosure import collar_layers, safety_margin
 from vtbt.robot.interfaces import SceneTruth
 
 
@@ -31,21 +34,30 @@ class CollarMargin(PartSkill):
         "height_m": Param("float", 0.0, "tool height that triggers the measurement; 0: the free tip's height",
                           range=(None, None)),
     }
-    outputs = {"margin_m": Port("float", "collar end past the free tip (m; negative: short of it)")}
+    outputs = {
+        "margin_m": Port("float", "collar end past the free tip (m; negative: short of it)"),
+        "collar_layers_m": Port("list", "[front, back]: each layer's collar beside the free arm, across the hanger plane "
+                                "(m; < 0 in front; null: not beside the arm)"),
+        "straddles": Port("bool", "the free arm is between the collar's layers (front in front, back behind)"),
+    }
 
     def initialise(self) -> None:
         self.done = False
 
     def update(self) -> Status:
-        if self.done:
-            return Status.RUNNING
         t = self.part.read()
-        if "neckline" not in t.labels or self.p["flex"] not in t.vertices:
-            return self.fail(f"truth part has no flex '{self.p['flex']}' with a labelled neckline")
+        if not {"neckline", "layer"} <= set(t.labels) or self.p["flex"] not in t.vertices:
+            return self.fail(f"truth part has no flex '{self.p['flex']}' with a labelled neckline and layers")
+        neck = np.asarray(t.labels["neckline"])
+        collar = t.vertices[self.p["flex"]][neck]
         tip = np.asarray(t.points["left_tip"], float)
-        height = self.p["height_m"] or float(tip[2])
-        if float(t.points["tcp"][2]) >= height:
-            collar = t.vertices[self.p["flex"]][np.asarray(t.labels["neckline"])]
+        if not self.done:
+            height = self.p["height_m"] or float(tip[2])
+            if float(t.points["tcp"][2]) < height:
+                return Status.RUNNING
             self.write("margin_m", safety_margin(collar, tip))
             self.done = True
+        layers = collar_layers(collar, np.asarray(t.labels["layer"])[neck], t.points["hanger"], tip)
+        self.write("collar_layers_m", [layers.front_m, layers.back_m])
+        self.write("straddles", layers.straddles)
         return Status.RUNNING

@@ -57,6 +57,7 @@ def run_one(doc: dict, robot: str, seed: int, max_time_s: float = 400.0) -> dict
     said = said_text.splitlines()
     return {"success": rc == 0, "rc": rc, "wall_s": time.perf_counter() - t0,
             "margin_m": bb.get("margin_m"), "peak_force_px": bb.get("peak_force_px"),
+            "straddles": bb.get("straddles"), "collar_layers_m": bb.get("collar_layers_m"),
             "forces": bb.get("forces", []), "trajectory": bb.get("trajectory", []),
             "x_grasp": bb.get("x_grasp"), "verdict": said[-1] if said else ""}
 
@@ -124,7 +125,8 @@ def step_compute_ms(demo: str, field: str, options: dict[str, Any] | None = None
 
 def _table(results: dict, shirts: list[str], runs: int, limit: float) -> str:
     lines = [f"Table I (simulated): successes of {runs} runs, mean safety margin (collar end past the tip)",
-             f"{'shirt':<12}{'proposed':>10}{'margin':>9}{'fixed':>8}{'margin':>9}   peak shear, proposed"]
+             f"{'shirt':<12}{'proposed':>10}{'margin':>9}{'fixed':>8}{'margin':>9}   peak shear, proposed"
+             "   free arm in the neck hole at release (proposed, fixed)"]
     for s in shirts:
         row = f"{s:<12}"
         for m, width in (("proposed", 10), ("fixed", 8)):
@@ -134,6 +136,8 @@ def _table(results: dict, shirts: list[str], runs: int, limit: float) -> str:
             row += (f"{100 * np.mean(mg):.1f} cm" if mg else "-").rjust(9)
         pk = [r["peak_force_px"] for r in results[s]["proposed"] if r["peak_force_px"] is not None]
         row += f"   {max(pk):.2f} px (limit {limit:g})" if pk else "   -"
+        row += "   " + ", ".join(f"{sum(bool(r.get('straddles')) for r in results[s][m])}/{len(results[s][m])}"
+                                 for m in ("proposed", "fixed"))
         lines.append(row)
     return "\n".join(lines)
 
