@@ -6,8 +6,9 @@ fixed-position trajectory, from the same seeded start state and the same search-
 (jittered by +-2 cm per run, the paper's Fig. 8). Success is the tree's own verdict: the shirt
 hangs on both hanger arms after release, judged from the simulation state. The margin is
 ``collar_margin``'s reading (the collar end past the free tip when the gripper reaches the tip's
-height). Per-step compute of the tracking update (Eq. 3 + Eq. 4) is timed in this process on the
-shipped field and demonstration.
+height); each run in ``results.json`` also keeps where the collar's layers passed the free arm as
+the shirt was let go (``collar_layers_m``, ``straddles``). Per-step compute of the tracking
+update (Eq. 3 + Eq. 4) is timed in this process on the shipped field and demonstration.
 
 Writes ``results.json`` (every run), ``table1.txt`` and ``fig10_<shirt>.png`` under ``--out``.
 Each finished run is also kept in ``--out/runs/`` under a key of its inputs (the tree with its
@@ -125,8 +126,7 @@ def step_compute_ms(demo: str, field: str, options: dict[str, Any] | None = None
 
 def _table(results: dict, shirts: list[str], runs: int, limit: float) -> str:
     lines = [f"Table I (simulated): successes of {runs} runs, mean safety margin (collar end past the tip)",
-             f"{'shirt':<12}{'proposed':>10}{'margin':>9}{'fixed':>8}{'margin':>9}   peak shear, proposed"
-             "   free arm in the neck hole at release (proposed, fixed)"]
+             f"{'shirt':<12}{'proposed':>10}{'margin':>9}{'fixed':>8}{'margin':>9}   peak shear, proposed"]
     for s in shirts:
         row = f"{s:<12}"
         for m, width in (("proposed", 10), ("fixed", 8)):
@@ -136,8 +136,6 @@ def _table(results: dict, shirts: list[str], runs: int, limit: float) -> str:
             row += (f"{100 * np.mean(mg):.1f} cm" if mg else "-").rjust(9)
         pk = [r["peak_force_px"] for r in results[s]["proposed"] if r["peak_force_px"] is not None]
         row += f"   {max(pk):.2f} px (limit {limit:g})" if pk else "   -"
-        row += "   " + ", ".join(f"{sum(bool(r.get('straddles')) for r in results[s][m])}/{len(results[s][m])}"
-                                 for m in ("proposed", "fixed"))
         lines.append(row)
     return "\n".join(lines)
 

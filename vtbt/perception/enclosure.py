@@ -78,9 +78,8 @@ class CollarLayers:
 
     @property
     def straddles(self) -> bool:
-        """The arm is between the layers: the neck hole is around it, not beside it. Measured in
-        the pipeline's runs, the collar straddling the free arm when the shirt is let go is what
-        decides whether it hangs; the margin (along x only) does not see it."""
+        """The arm is between the layers: the neck hole is around it, not beside it (which the
+        margin, along x only, does not see)."""
         return self.front_m is not None and self.back_m is not None and self.front_m < 0.0 < self.back_m
 
 

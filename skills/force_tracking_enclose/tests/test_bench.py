@@ -20,16 +20,15 @@ def test_the_bench_tree_is_the_task_tree_with_the_method_and_the_search_height_c
 
 
 def test_table_counts_successes_and_averages_margins_per_method():
-    def run(ok, margin, peak, straddles=None):
-        return {"success": ok, "margin_m": margin, "peak_force_px": peak, "straddles": straddles}
+    def run(ok, margin, peak):
+        return {"success": ok, "margin_m": margin, "peak_force_px": peak}
 
-    results = {"medium": {"proposed": [run(True, 0.03, 5.0, True), run(True, 0.05, 7.5, True)],
-                          "fixed": [run(False, None, 9.0, False), run(True, 0.01, 11.0)]}}
+    results = {"medium": {"proposed": [run(True, 0.03, 5.0), run(True, 0.05, 7.5)],
+                          "fixed": [run(False, None, 9.0), run(True, 0.01, 11.0)]}}
     text = _table(results, ["medium"], 2, 12.0)
     row = text.splitlines()[-1].split()
     assert row[:7] == ["medium", "2/2", "4.0", "cm", "1/2", "1.0", "cm"]
     assert "7.50 px (limit 12)" in text
-    assert row[-2:] == ["2/2,", "0/2"]  # the collar around the free arm at release
 
 
 def test_a_kept_run_is_reused_only_under_the_same_key(tmp_path):
