@@ -90,7 +90,7 @@ root:
                 outputs: {peak_force_px: "{peak_force_px}", trajectory: "{trajectory}", forces: "{forces}", x_end: "{x_end}"}
               - skill: collar_margin
                 name: margin
-                outputs: {margin_m: "{margin_m}", collar_layers_m: "{collar_layers_m}", straddles: "{straddles}"}
+                outputs: {margin_m: "{margin_m}", free_arm_inside: "{free_arm_inside}"}
             success: one
           seconds: 330
         - name: safe_abort

@@ -4,10 +4,12 @@ margin means the hole is wide open when the tip goes in.
 
 It is a measurement, not a control: run it beside the enclosing motion (``parallel`` with
 ``success: one``); it stays RUNNING and writes ``margin_m`` once, when the tool first reaches
-``height_m`` (default: the free tip's height). From then on, every tick, it also writes where the
-collar's two layers pass the free arm (``collar_layers_m``) and ``straddles``
-(the arm between them): when the walk ends and halts it, they hold the collar as the shirt is let
-go. Ground truth only (simulation, or motion capture).
+``height_m`` (default: the free tip's height). From then on, every tick, it also writes
+``free_arm_inside``: how much of the free arm is already inside the shirt the gripper still holds
+(:func:`vtbt.perception.enclosure.arm_enclosure`); when the walk ends and halts it, that is the
+shirt as it is let go. Measured (medium shirt): a run that hangs has the arm inside from the moment
+the collar passes the tip to the release; one that fails never has it. Ground truth only
+(simulation, or motion capture).
 """
 
 from __future__ import annotations
@@ -18,7 +20,7 @@ from py_trees.common import Status
 from skills.common.motion import PartSkill
 from vtbt.bt.ports import Param, Port
 from vtbt.bt.registry import register_skill
-from vtbt.perception.enclosure import collar_layers, safety_margin
+from vtbt.perception.enclosure import arm_enclosure, safety_margin
 from vtbt.robot.interfaces import SceneTruth
 
 
@@ -36,9 +38,8 @@ class CollarMargin(PartSkill):
     }
     outputs = {
         "margin_m": Port("float", "collar end past the free tip (m; negative: short of it)"),
-        "collar_layers_m": Port("list", "[front, back]: each layer's collar beside the free arm, across the hanger plane "
-                                "(m; < 0 in front; null: not beside the arm)"),
-        "straddles": Port("bool", "the free arm is between the collar's layers (front in front, back behind)"),
+        "free_arm_inside": Port("float", "fraction of the free arm inside the held shirt (cloth in front, behind and above), "
+                                "at the latest tick"),
     }
 
     def initialise(self) -> None:
@@ -46,10 +47,10 @@ class CollarMargin(PartSkill):
 
     def update(self) -> Status:
         t = self.part.read()
-        if not {"neckline", "layer"} <= set(t.labels) or self.p["flex"] not in t.vertices:
-            return self.fail(f"truth part has no flex '{self.p['flex']}' with a labelled neckline and layers")
-        neck = np.asarray(t.labels["neckline"])
-        collar = t.vertices[self.p["flex"]][neck]
+        if not {"neckline", "faces"} <= set(t.labels) or self.p["flex"] not in t.vertices:
+            return self.fail(f"truth part has no flex '{self.p['flex']}' with a labelled neckline and faces")
+        V = t.vertices[self.p["flex"]]
+        collar = V[np.asarray(t.labels["neckline"])]
         tip = np.asarray(t.points["left_tip"], float)
         if not self.done:
             height = self.p["height_m"] or float(tip[2])
@@ -57,7 +58,5 @@ class CollarMargin(PartSkill):
                 return Status.RUNNING
             self.write("margin_m", safety_margin(collar, tip))
             self.done = True
-        layers = collar_layers(collar, np.asarray(t.labels["layer"])[neck], t.points["hanger"], tip)
-        self.write("collar_layers_m", [layers.front_m, layers.back_m])
-        self.write("straddles", layers.straddles)
+        self.write("free_arm_inside", arm_enclosure(V, t.labels["faces"], t.points["hanger"], tip).fraction)
         return Status.RUNNING

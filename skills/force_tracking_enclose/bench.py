@@ -6,8 +6,8 @@ fixed-position trajectory, from the same seeded start state and the same search-
 (jittered by +-2 cm per run, the paper's Fig. 8). Success is the tree's own verdict: the shirt
 hangs on both hanger arms after release, judged from the simulation state. The margin is
 ``collar_margin``'s reading (the collar end past the free tip when the gripper reaches the tip's
-height); each run in ``results.json`` also keeps where the collar's layers passed the free arm as
-the shirt was let go (``collar_layers_m``, ``straddles``). Per-step compute of the tracking
+height); each run in ``results.json`` also keeps how much of the free arm was inside the shirt as
+it was let go (``free_arm_inside``). Per-step compute of the tracking
 update (Eq. 3 + Eq. 4) is timed in this process on the shipped field and demonstration.
 
 Writes ``results.json`` (every run), ``table1.txt`` and ``fig10_<shirt>.png`` under ``--out``.
@@ -58,7 +58,7 @@ def run_one(doc: dict, robot: str, seed: int, max_time_s: float = 400.0) -> dict
     said = said_text.splitlines()
     return {"success": rc == 0, "rc": rc, "wall_s": time.perf_counter() - t0,
             "margin_m": bb.get("margin_m"), "peak_force_px": bb.get("peak_force_px"),
-            "straddles": bb.get("straddles"), "collar_layers_m": bb.get("collar_layers_m"),
+            "free_arm_inside": bb.get("free_arm_inside"),
             "forces": bb.get("forces", []), "trajectory": bb.get("trajectory", []),
             "x_grasp": bb.get("x_grasp"), "verdict": said[-1] if said else ""}
 

@@ -66,39 +66,3 @@ def safety_margin(collar: np.ndarray, tip: np.ndarray, side: int = -1) -> float:
     for the tip on ``side``); negative when the collar end is still inside the tip."""
     ends = collar[:, 0] * side
     return float(ends.max() - tip[0] * side)
-
-
-@dataclass(frozen=True)
-class CollarLayers:
-    """Where the collar's two layers pass the free arm, across the hanger plane (m, relative to the
-    arm's axis; < 0 in front). ``None``: no collar point of that layer beside the arm."""
-
-    front_m: float | None
-    back_m: float | None
-
-    @property
-    def straddles(self) -> bool:
-        """The arm is between the layers: the neck hole is around it, not beside it (which the
-        margin, along x only, does not see)."""
-        return self.front_m is not None and self.back_m is not None and self.front_m < 0.0 < self.back_m
-
-
-def collar_layers(collar: np.ndarray, layer: np.ndarray, centre: np.ndarray, tip: np.ndarray,
-                  near_m: float = 0.04) -> CollarLayers:
-    """Median offset across the hanger plane of each layer's collar points (``layer``: -1 front,
-    +1 back, 0 seam - left out) whose projection on the plane lies within ``near_m`` of the arm
-    from ``centre`` to ``tip``."""
-    collar = np.asarray(collar, float)
-    layer = np.asarray(layer)
-    centre, tip = np.asarray(centre, float), np.asarray(tip, float)
-    a, d = centre[[0, 2]], (tip - centre)[[0, 2]]
-    p = collar[:, [0, 2]]
-    s = np.clip((p - a) @ d / float(d @ d), 0.0, 1.0)
-    beside = np.linalg.norm(p - (a + s[:, None] * d), axis=1) <= near_m
-    y = collar[:, 1] - (centre[1] + s * (tip[1] - centre[1]))
-
-    def median(side: int) -> float | None:
-        pick = beside & (layer == side)
-        return float(np.median(y[pick])) if pick.any() else None
-
-    return CollarLayers(median(-1), median(1))
