@@ -26,7 +26,7 @@ from vtbt.robot.interfaces import SceneTruth
 
 @register_skill("collar_margin")
 class CollarMargin(PartSkill):
-    """RUNNING; writes ``margin_m`` when the tool first rises to the hanger's bottom."""
+    """RUNNING; writes ``margin_m`` when the tool first rises to the hanger's bottom, then ``free_arm_inside`` every tick."""
 
     part_param = "truth"
     part_kind = SceneTruth
