@@ -7,8 +7,8 @@ fixed-position trajectory, from the same seeded start state and the same search-
 hangs on both hanger arms after release, judged from the simulation state. The margin is
 ``collar_margin``'s reading (the collar end past the free tip when the gripper reaches the tip's
 height); each run in ``results.json`` also keeps how much of the free arm was inside the shirt as
-it was let go (``free_arm_inside``). Per-step compute of the tracking
-update (Eq. 3 + Eq. 4) is timed in this process on the shipped field and demonstration.
+it was let go (``free_arm_inside``). Per-step compute of the tracking update (Eq. 3 + Eq. 4) is
+timed in this process on the shipped field and demonstration.
 
 Writes ``results.json`` (every run), ``table1.txt`` and ``fig10_<shirt>.png`` under ``--out``.
 Each finished run is also kept in ``--out/runs/`` under a key of its inputs (the tree with its
