@@ -5,8 +5,10 @@ description: >
   by touch (Algorithm 1, retried once from a wider range) and keep the confirming probe, 1.5 cm
   inside the edge, closed as the grasp (search once more if the pads feel no shirt), walk the enclosing trajectory
   tracking the demonstration's shear (Algorithm 2; the force limit stops it and releases the shirt
-  safely), release, draw the fingers out and check from the scene that the shirt hangs on both
-  hanger arms.
+  safely) while the front camera watches the free arm: still bare at the top of the lift, the
+  collar missed the tip, so lower the shirt back along the path and walk once more. Release, draw
+  the fingers out, report what the camera sees, and check from the scene that the shirt hangs on
+  both hanger arms.
 robot: tshirt_hanging
 tick_hz: 50
 blackboard:
@@ -16,6 +18,9 @@ blackboard:
   wide_left: [0.55, -0.03, 0.46]    # the retry's wider range
   wide_right: [0.78, -0.03, 0.46]   # (the search line runs 3 cm in front of the hanger plane, where the drooped half hangs)
   tool: [0.0, 90.0, 0.0]            # fingers pointing +x along the search line, closing across the hanger plane
+  hanger_centre: [0.70, 0.0, 0.70]  # the hanger as the other hand holds it (known: Sec. III-B)
+  free_tip: [0.53, 0.0, 0.65]       # its free (left) arm's tip
+  seen_at_the_top: -1.0             # set by the camera's watch at the top of the lift (-1: not judged)
 root:
   name: hang_tshirt
   sequence:
@@ -24,6 +29,10 @@ root:
     - skill: move_to_pose
       name: to_ready
       inputs: {position: "{ready}", rpy_deg: "{tool}"}
+    - skill: look_at                   # the free arm bare, out of the arm's way: the reference for arm_covered
+      name: see_the_bare_arm
+      params: {camera: front}
+      outputs: {frame: "{bare_view}"}
     - name: find_and_grasp
       retry:
         name: search_and_grasp
@@ -66,7 +75,7 @@ root:
             parallel:
               - skill: force_tracking_enclose
                 name: walk
-                params:
+                params: &walk                # the second walk (below) takes the same
                   method: tracking
                   demo: skills/force_tracking_enclose/data/demo_medium.npz
                   field: skills/force_tracking_enclose/data/field_medium.pt
@@ -91,8 +100,35 @@ root:
               - skill: collar_margin
                 name: margin
                 outputs: {margin_m: "{margin_m}", free_arm_inside: "{free_arm_inside}"}
+              - skill: arm_covered       # the front camera at the top of the lift: the collar has passed the tip by then
+                name: watch_the_free_arm
+                params: {after_z_m: 0.74, delay_s: 1.0}
+                inputs: {root: "{hanger_centre}", tip: "{free_tip}", reference: "{bare_view}"}
+                outputs: {covered: "{seen_at_the_top}"}
             success: one
           seconds: 330
+        - name: lower_and_walk_again     # the arm was still bare at the top: the collar went past the tip outside it
+          sequence:
+            - condition: "{seen_at_the_top} >= 0 and {seen_at_the_top} < 0.5"
+              name: the_collar_missed_the_tip
+            - skill: retrace_path
+              name: lower_it_back
+              params: {plane_y: 0.015, rpy_deg: [0.0, 90.0, 0.0]}
+              inputs: {trajectory: "{trajectory}"}
+            - name: walk_again
+              timeout:
+                name: walk_and_measure_again
+                parallel:
+                  - skill: force_tracking_enclose
+                    name: walk_2
+                    params: *walk
+                    inputs: {x_grasp: "{x_grasp}"}
+                    outputs: {peak_force_px: "{peak_force_px_2}", trajectory: "{trajectory}", forces: "{forces}", x_end: "{x_end}"}
+                  - skill: collar_margin
+                    name: margin_2
+                    outputs: {margin_m: "{margin_m}", free_arm_inside: "{free_arm_inside}"}
+                success: one
+              seconds: 330
         - name: safe_abort
           sequence:
             - skill: open_gripper
@@ -110,5 +146,11 @@ root:
     - skill: wait
       name: let_it_settle
       params: {duration_s: 2.0}
+    - name: camera_verdict             # what a real robot sees (reported; the scene's truth below decides)
+      force_success:
+        skill: arm_covered
+        name: free_arm_covered
+        inputs: {root: "{hanger_centre}", tip: "{free_tip}", reference: "{bare_view}"}
+        outputs: {covered: "{free_arm_covered}"}
     - skill: verify_hanging
       name: hangs_on_both_arms

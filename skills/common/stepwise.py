@@ -21,7 +21,7 @@ class StepwiseSkill(Skill):
         raise NotImplementedError
 
     def finished(self, ok: bool) -> None:
-        """Write outputs (after SUCCESS, and after FAILURE for what was measured so far)."""
+        """Write outputs (after SUCCESS, and after FAILURE or a halt for what was measured so far)."""
 
     def stop_motion(self, reason: str) -> None:
         """Stop whatever this skill moves (timeout, halt)."""
@@ -66,3 +66,5 @@ class StepwiseSkill(Skill):
     def terminate(self, new_status: Status) -> None:
         if new_status is Status.INVALID and self._waiting is not None and not self._waiting.done:
             self.stop_motion("halted by the tree")
+        if new_status is Status.INVALID and self.status is Status.RUNNING:
+            self.finished(False)  # halted (a guard beside it failed): keep what was measured so far

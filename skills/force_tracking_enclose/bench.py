@@ -7,7 +7,9 @@ fixed-position trajectory, from the same seeded start state and the same search-
 hangs on both hanger arms after release, judged from the simulation state. The margin is
 ``collar_margin``'s reading (the collar end past the free tip when the gripper reaches the tip's
 height); each run in ``results.json`` also keeps how much of the free arm was inside the shirt as
-it was let go (``free_arm_inside``). Per-step compute of the tracking update (Eq. 3 + Eq. 4) is
+it was let go (``free_arm_inside``), what the front camera made of it (``free_arm_covered``) and
+whether the tree walked a second time after the camera saw the collar miss the tip
+(``walked_again``; the peak shear is then the larger of the two walks'). Per-step compute of the tracking update (Eq. 3 + Eq. 4) is
 timed in this process on the shipped field and demonstration.
 
 Writes ``results.json`` (every run), ``table1.txt`` and ``fig10_<shirt>.png`` under ``--out``.
@@ -33,7 +35,7 @@ import numpy as np
 from vtbt.commands import register_command
 from vtbt.errors import VtbtError
 
-from .collect import TREE, run_tree, search_line_moved, walk_node, write_atomic
+from .collect import TREE, run_tree, search_line_moved, walk_node, walk_nodes, write_atomic
 from .demo import resolve
 
 SHIRTS = ["medium", "soft_small", "soft_large", "stiff_small", "stiff_large"]
@@ -47,7 +49,8 @@ def _setup(shirt: str) -> str:
 def tree_for(doc: dict, method: str, search_dz: float) -> dict:
     """The task tree with the enclosing method chosen and the search line moved by ``search_dz``."""
     doc = copy.deepcopy(doc)
-    walk_node(doc).setdefault("params", {})["method"] = method
+    for walk in walk_nodes(doc):  # the walk and, after a miss, the walk again
+        walk["params"] = {**walk.get("params", {}), "method": method}
     doc["blackboard"] = search_line_moved(doc.get("blackboard", {}), lambda z: round(z + search_dz, 4))
     return doc
 
@@ -57,8 +60,10 @@ def run_one(doc: dict, robot: str, seed: int, max_time_s: float = 400.0) -> dict
     rc, bb, said_text = run_tree(doc, robot, seed, max_time_s)
     said = said_text.splitlines()
     return {"success": rc == 0, "rc": rc, "wall_s": time.perf_counter() - t0,
-            "margin_m": bb.get("margin_m"), "peak_force_px": bb.get("peak_force_px"),
-            "free_arm_inside": bb.get("free_arm_inside"),
+            "margin_m": bb.get("margin_m"),
+            "peak_force_px": max((bb[k] for k in ("peak_force_px", "peak_force_px_2") if bb.get(k) is not None), default=None),
+            "free_arm_inside": bb.get("free_arm_inside"), "free_arm_covered": bb.get("free_arm_covered"),
+            "walked_again": bb.get("peak_force_px_2") is not None,
             "forces": bb.get("forces", []), "trajectory": bb.get("trajectory", []),
             "x_grasp": bb.get("x_grasp"), "verdict": said[-1] if said else ""}
 

@@ -76,6 +76,16 @@ def walk_node(doc: dict) -> dict:
     return walk
 
 
+def walk_nodes(node: Any) -> list[dict]:
+    """Every ``force_tracking_enclose`` node of a tree (the walk, and the walk again after a miss)."""
+    if isinstance(node, dict):
+        own = [node] if node.get("skill") == "force_tracking_enclose" else []
+        return own + [w for c in node.values() for w in walk_nodes(c)]
+    if isinstance(node, list):
+        return [w for c in node for w in walk_nodes(c)]
+    return []
+
+
 def tree_walk_params() -> dict[str, Any]:
     """What the demonstration and D take from the task tree's enclosing walk: its shear limit
     (``force_limit_px``, required: they are walked under the limit the task runs with) and the

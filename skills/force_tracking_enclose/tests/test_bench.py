@@ -5,7 +5,7 @@ from __future__ import annotations
 import yaml
 
 from skills.force_tracking_enclose.bench import _table, tree_for, walk_node
-from skills.force_tracking_enclose.collect import TREE
+from skills.force_tracking_enclose.collect import TREE, walk_nodes
 from skills.force_tracking_enclose.demo import resolve
 
 
@@ -13,7 +13,10 @@ def test_the_bench_tree_is_the_task_tree_with_the_method_and_the_search_height_c
     doc = yaml.safe_load(resolve(TREE).read_text())
     out = tree_for(doc, "fixed", -0.015)
     assert walk_node(out)["params"]["method"] == "fixed"
-    assert walk_node(doc)["params"]["method"] == "tracking"  # the shipped tree is untouched
+    walks = walk_nodes(out)  # the walk, and the walk again after the camera saw the collar miss
+    assert [w["name"] for w in walks] == ["walk", "walk_2"] and all(w["params"]["method"] == "fixed" for w in walks)
+    assert walks[1]["params"]["plane_y"] == walks[0]["params"]["plane_y"]
+    assert [w["params"]["method"] for w in walk_nodes(doc)] == ["tracking", "tracking"]  # the shipped tree is untouched
     for k in ("ready", "search_left", "search_right", "wide_left", "wide_right"):
         a, b = doc["blackboard"][k], out["blackboard"][k]
         assert a[:2] == b[:2] and abs(b[2] - (a[2] - 0.015)) < 1e-9

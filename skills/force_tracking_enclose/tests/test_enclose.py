@@ -191,3 +191,26 @@ def test_rebase_compares_the_shear_relative_to_the_grasp(learned, tmp_path, vtbt
         assert abs(F[0][0] - F_d[0][0]) < 1.0  # the recorded forces stay the pad's own, not rebased
     print("largest distance from the demonstration's path (m):", off_path)
     assert off_path[False] > 2 * off_path[True], off_path  # measured: 3.4 cm vs 1.2 cm
+
+
+def test_a_walk_halted_beside_it_keeps_what_it_walked_and_retraces_it(tmp_path, vtbt_harness):
+    """The hanging tree's guard fails the walk's parallel early: the halted walk still writes the
+    waypoints it reached, and retrace_path takes the tool back along them to the grasp."""
+    (tmp_path / "path.yaml").write_text(PATH)
+    halted = {"sequence": [
+        {"fallback": [
+            {"parallel": [enclose("fixed", str(tmp_path / "path.yaml")),
+                          {"force_failure": {"skill": "wait", "params": {"duration_s": 3.0}}}], "success": "one"},
+            {"skill": "retrace_path", "params": {"plane_y": GRASP[1], "rpy_deg": UP}, "inputs": {"trajectory": "{trajectory}"}},
+        ]},
+    ]}
+    b_setup = strip_setup(tmp_path / "s", 2e5)
+    from vtbt.backends.mujoco.backend import MujocoBackend
+    from vtbt.robot.interfaces import Arm
+
+    b = MujocoBackend(robot=b_setup)
+    res = vtbt_harness.run_tree(grasp_then(halted), backend=b, max_time_s=60)
+    assert res.status == "SUCCESS", res.reason
+    traj = np.array(res.outputs["trajectory"])
+    assert 2 <= len(traj) < 8  # halted part way along the 9 cm path
+    assert np.linalg.norm(b.robot.part("arm", Arm).fk()[:3, 3] - GRASP) < 0.005  # back at the grasp

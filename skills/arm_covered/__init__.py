@@ -1,0 +1,5 @@
+"""``arm_covered``: whether the front camera sees the free hanger arm behind the shirt (depth)."""
+
+from .behaviour import ArmCovered
+
+__all__ = ["ArmCovered"]
