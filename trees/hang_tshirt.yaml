@@ -102,7 +102,7 @@ root:
                 outputs: {margin_m: "{margin_m}", free_arm_inside: "{free_arm_inside}"}
               - skill: arm_covered       # the front camera at the top of the lift: the collar has passed the tip by then
                 name: watch_the_free_arm
-                params: {after_z_m: 0.74, delay_s: 1.0}
+                params: {after_z_m: 0.72, delay_s: 1.0}   # the path tops out at 0.76 (0.74-0.78 as the bench moves the search line)
                 inputs: {root: "{hanger_centre}", tip: "{free_tip}", reference: "{bare_view}"}
                 outputs: {covered: "{seen_at_the_top}"}
             success: one
