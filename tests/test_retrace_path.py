@@ -30,11 +30,13 @@ def test_it_brings_the_tool_back_where_the_walk_began(vtbt_harness):
     there = [{"skill": "move_to_pose", "params": {"linear": True, "speed_m_s": 0.1},
               "inputs": {"position": [x, y, z], "rpy_deg": TOOL}} for x, z in walk]
     tree = {"tree": "there_and_back", "root": {"sequence": there + [
-        {"skill": "retrace_path", "params": {"plane_y": y, "step_m": 0.03, "speed_m_s": 0.1}, "inputs": {"trajectory": walk}}]}}
+        {"skill": "retrace_path", "params": {"plane_y": y, "step_m": 0.03, "speed_m_s": 0.1}, "inputs": {"trajectory": walk},
+         "outputs": {"reached": "{back}"}}]}}
     res = vtbt_harness.run_tree(tree, backend=b, max_time_s=40.0)
     assert res.status == "SUCCESS", res.reason
     tool = b.robot.part("arm", Arm).fk()[:3, 3]
     assert np.linalg.norm(tool - [0.46, y, 0.46]) < 0.005, tool
+    assert np.allclose(res.outputs["back"], tool, atol=1e-6)
 
 
 def test_a_malformed_trajectory_fails_with_its_shape(vtbt_harness):

@@ -115,6 +115,9 @@ root:
               name: lower_it_back
               params: {plane_y: 0.015, rpy_deg: [0.0, 90.0, 0.0]}
               inputs: {trajectory: "{trajectory}"}
+            - skill: cloth_held          # measured on seed 3: the shirt can slip out on the way (the second walk then pulls nothing)
+              name: still_held
+              params: {pads: [left_pad, right_pad], locks: [cloth_lock], hold_s: 0.3, timeout_s: 2.0}
             - name: walk_again
               timeout:
                 name: walk_and_measure_again

@@ -44,6 +44,7 @@ class RetracePath(StepwiseSkill):
         "timeout_s": Param("float", 120.0, "FAILURE if not back by then", range=(0.0, None)),
     }
     inputs = {"trajectory": Port("list", "points reached, world (x, z), first to last")}
+    outputs = {"reached": Port("vec3", "where the tool ended (world, m)")}
 
     def setup(self, **kwargs: Any) -> None:
         if self.ctx.robot is None:
@@ -57,6 +58,9 @@ class RetracePath(StepwiseSkill):
         for x, z in back_along(pts, self.p["step_m"]):
             yield from self.wait(self.arm.move_linear(pose(np.array([x, self.p["plane_y"], z]), self.p["rpy_deg"]),
                                                       speed_m_s=self.p["speed_m_s"]))
+
+    def finished(self, ok: bool) -> None:
+        self.write("reached", [float(v) for v in self.arm.fk()[:3, 3]])
 
     def stop_motion(self, reason: str) -> None:
         self.arm.stop(reason)

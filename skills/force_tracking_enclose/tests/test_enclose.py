@@ -201,16 +201,12 @@ def test_a_walk_halted_beside_it_keeps_what_it_walked_and_retraces_it(tmp_path, 
         {"fallback": [
             {"parallel": [enclose("fixed", str(tmp_path / "path.yaml")),
                           {"force_failure": {"skill": "wait", "params": {"duration_s": 3.0}}}], "success": "one"},
-            {"skill": "retrace_path", "params": {"plane_y": GRASP[1], "rpy_deg": UP}, "inputs": {"trajectory": "{trajectory}"}},
+            {"skill": "retrace_path", "params": {"plane_y": GRASP[1], "rpy_deg": UP}, "inputs": {"trajectory": "{trajectory}"},
+             "outputs": {"reached": "{back}"}},
         ]},
     ]}
-    b_setup = strip_setup(tmp_path / "s", 2e5)
-    from vtbt.backends.mujoco.backend import MujocoBackend
-    from vtbt.robot.interfaces import Arm
-
-    b = MujocoBackend(robot=b_setup)
-    res = vtbt_harness.run_tree(grasp_then(halted), backend=b, max_time_s=60)
+    res = vtbt_harness.run_tree(grasp_then(halted), robot=strip_setup(tmp_path / "s", 2e5), max_time_s=60)
     assert res.status == "SUCCESS", res.reason
     traj = np.array(res.outputs["trajectory"])
     assert 2 <= len(traj) < 8  # halted part way along the 9 cm path
-    assert np.linalg.norm(b.robot.part("arm", Arm).fk()[:3, 3] - GRASP) < 0.005  # back at the grasp
+    assert np.linalg.norm(np.array(res.outputs["back"]) - GRASP) < 0.005  # back at the grasp
