@@ -54,3 +54,19 @@ def test_as_a_guard_it_waits_for_the_rise_then_fails_on_a_bare_arm(vtbt_harness)
     high = vtbt_harness.run_tree(_guard(0.3), robot=str(STATION), max_time_s=25.0)  # at ready (z 0.46) it is
     assert high.status == "FAILURE" and "bare" in high.reason, high.reason
     assert high.outputs["covered"] == 0.0
+
+
+def test_as_a_guard_over_a_covered_arm_it_lets_the_walk_go_on(vtbt_harness):
+    from vtbt.backends.mujoco.backend import MujocoBackend
+    from vtbt.robot.interfaces import Camera
+
+    b = MujocoBackend(robot=str(STATION))
+    vtbt_harness.run_tree({"tree": "look", "root": {"sequence": [READY]}}, backend=b, max_time_s=20.0)
+    bare = b.robot.part("front", Camera).capture(depth=True)
+    ep = b.episode_module  # the shirt as built: the free arm covered
+    b.episode_module = types.SimpleNamespace(labels=ep.labels, randomize=lambda model, data, rng: {})
+    tree = _guard(0.3)
+    tree["root"]["sequence"].remove(LOOK)
+    res = vtbt_harness.run_tree(tree, backend=b, blackboard={"bare": bare}, max_time_s=25.0)
+    assert res.status == "SUCCESS", res.reason  # the wait ended the parallel: the guard stayed RUNNING
+    assert res.outputs["covered"] == 1.0

@@ -19,7 +19,7 @@ from py_trees.common import Status
 from skills.common.motion import PartSkill
 from vtbt.bt.ports import Param, Port
 from vtbt.bt.registry import register_skill
-from vtbt.perception.arm_view import arm_view
+from vtbt.perception.arm_view import ArmView, arm_view
 from vtbt.robot.interfaces import Arm, Camera
 
 
@@ -27,8 +27,8 @@ from vtbt.robot.interfaces import Arm, Camera
 class ArmCovered(PartSkill):
     """SUCCESS when cloth hides at least ``min_covered`` of the arm's judged points; FAILURE when
     the arm is seen bare, or when something else blocks the whole view (nothing to judge). With
-    ``after_z_m`` set: RUNNING until the tool has been that high for ``delay_s``, then FAILURE if
-    bare and RUNNING for good if covered (a guard for a parallel beside the walk)."""
+    ``after_z_m`` set: RUNNING until the tool has been that high for ``delay_s`` and the arm can be
+    seen, then FAILURE if bare and RUNNING for good if covered (a guard beside the walk)."""
 
     part_param = "camera"
     part_kind = Camera
@@ -46,7 +46,7 @@ class ArmCovered(PartSkill):
         "tip": Port("vec3", "the free arm's tip, world m"),
         "reference": Port("any", "a CameraFrame from the same camera while the arm was bare (look_at's frame)"),
     }
-    outputs = {"covered": Port("float", "fraction of the visible arm behind cloth")}
+    outputs = {"covered": Port("float", "fraction of the arm's judged points under cloth (not written if none could be judged)")}
 
     def setup(self, **kwargs) -> None:
         super().setup(**kwargs)
@@ -58,31 +58,47 @@ class ArmCovered(PartSkill):
         self.judged = False
 
     def update(self) -> Status:
-        if self.arm is not None:  # a guard: wait for the rise, judge once
-            if self.judged:
-                return Status.RUNNING
-            if float(self.arm.fk()[2, 3]) < self.p["after_z_m"]:
-                self.since = None
-                return Status.RUNNING
-            self.since = self.clock_s() if self.since is None else self.since
-            if self.clock_s() - self.since < self.p["delay_s"]:
-                return Status.RUNNING
-            status = self.judge()
-            self.judged = status is Status.SUCCESS
-            return Status.RUNNING if self.judged else status
-        return self.judge()
+        if self.arm is None:
+            return self.judge()
+        # a guard: wait for the rise, judge once (and not while the view is blocked)
+        if self.judged:
+            return Status.RUNNING
+        if float(self.arm.fk()[2, 3]) < self.p["after_z_m"]:
+            self.since = None
+            return Status.RUNNING
+        self.since = self.clock_s() if self.since is None else self.since
+        if self.clock_s() - self.since < self.p["delay_s"]:
+            return Status.RUNNING
+        view = self.look()
+        if isinstance(view, str):
+            return self.fail(view)
+        if view.judged == 0:
+            return Status.RUNNING  # the robot blocks the view: look again next tick
+        if self.verdict(view) is Status.FAILURE:
+            return Status.FAILURE
+        self.judged = True  # covered: the walk goes on, watched no more
+        return Status.RUNNING
 
     def judge(self) -> Status:
+        view = self.look()
+        if isinstance(view, str):
+            return self.fail(view)
+        if view.judged == 0:
+            return self.fail("the free arm is hidden from the camera by something other than the shirt")
+        return self.verdict(view)
+
+    def look(self) -> ArmView | str:
+        """The arm as the camera sees it now, or why it cannot be judged."""
         f, ref = self.part.capture(depth=True), self.read("reference")
         if f.depth_m is None:
-            return self.fail(f"camera '{self.p['camera']}' gives no depth")
+            return f"camera '{self.p['camera']}' gives no depth"
         if getattr(ref, "rgb", None) is None or ref.rgb.shape != f.rgb.shape or not np.allclose(ref.X_WC, f.X_WC, atol=1e-3):
-            return self.fail("the reference is not a frame of this camera from where it is now")
-        v = arm_view(f.rgb, f.depth_m, ref.rgb, f.K, f.X_WC, np.asarray(self.read("root"), float),
-                     np.asarray(self.read("tip"), float), colour_tol=self.p["colour_tol"], near_m=self.p["near_m"])
-        self.write("covered", v.covered)
-        if v.judged == 0:
-            return self.fail("the free arm is hidden from the camera by something other than the shirt")
-        if v.covered < self.p["min_covered"]:
-            return self.fail(f"the free arm is bare: {v.covered:.0%} of it behind the shirt")
+            return "the reference is not a frame of this camera from where it is now"
+        return arm_view(f.rgb, f.depth_m, ref.rgb, f.K, f.X_WC, np.asarray(self.read("root"), float),
+                        np.asarray(self.read("tip"), float), colour_tol=self.p["colour_tol"], near_m=self.p["near_m"])
+
+    def verdict(self, view: ArmView) -> Status:
+        self.write("covered", view.covered)
+        if view.covered < self.p["min_covered"]:
+            return self.fail(f"the free arm is bare: {view.covered:.0%} of it behind the shirt")
         return Status.SUCCESS
