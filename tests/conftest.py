@@ -58,3 +58,16 @@ def _clear_calls():
     Scripted._pos.clear()
     yield
     CALLS.clear()
+
+
+@pytest.fixture
+def as_built():
+    """Switch a hanging-station backend to the shirt as built (both shoulders on the hanger arms)
+    instead of the settled half-inserted start, for its next episode."""
+    import types
+
+    def switch(backend) -> None:
+        ep = backend.episode_module
+        backend.episode_module = types.SimpleNamespace(labels=ep.labels, randomize=lambda model, data, rng: {})
+
+    return switch

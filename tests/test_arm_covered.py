@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import types
 from pathlib import Path
 
 STATION = Path(__file__).resolve().parents[1] / "robots" / "tshirt_hanging" / "setup.yaml"
@@ -19,18 +18,23 @@ def test_the_bare_free_arm_of_the_half_inserted_start_fails(vtbt_harness):
     assert res.outputs["covered"] == 0.0
 
 
-def test_a_shirt_on_both_arms_covers_the_free_arm(vtbt_harness):
+def _bare_then_built(vtbt_harness, as_built):
+    """A station backend whose next episode has the shirt as built, and the camera's frame of the
+    half-inserted start (the bare arm) as the reference."""
     from vtbt.backends.mujoco.backend import MujocoBackend
     from vtbt.robot.interfaces import Camera
 
     b = MujocoBackend(robot=str(STATION))
+    vtbt_harness.run_tree({"tree": "look", "root": {"sequence": [READY]}}, backend=b, max_time_s=20.0)
+    bare = b.robot.part("front", Camera).capture(depth=True)
+    as_built(b)
+    return b, bare
+
+
+def test_a_shirt_on_both_arms_covers_the_free_arm(vtbt_harness, as_built):
+    b, bare = _bare_then_built(vtbt_harness, as_built)
     tree = {"tree": "look", "root": {"sequence": [READY, CHECK]}}
-    bare = []  # the reference: the half-inserted start as the camera sees it
-    res = vtbt_harness.run_tree({"tree": "look", "root": {"sequence": [READY]}}, backend=b, max_time_s=20.0)
-    bare.append(b.robot.part("front", Camera).capture(depth=True))
-    ep = b.episode_module  # then the shirt as built, both shoulders on the arms
-    b.episode_module = types.SimpleNamespace(labels=ep.labels, randomize=lambda model, data, rng: {})
-    res = vtbt_harness.run_tree(tree, backend=b, blackboard={"bare": bare[0]}, max_time_s=20.0)
+    res = vtbt_harness.run_tree(tree, backend=b, blackboard={"bare": bare}, max_time_s=20.0)
     assert res.status == "SUCCESS", res.reason
     assert res.outputs["covered"] == 1.0
 
@@ -56,15 +60,8 @@ def test_as_a_guard_it_waits_for_the_rise_then_fails_on_a_bare_arm(vtbt_harness)
     assert high.outputs["covered"] == 0.0
 
 
-def test_as_a_guard_over_a_covered_arm_it_lets_the_walk_go_on(vtbt_harness):
-    from vtbt.backends.mujoco.backend import MujocoBackend
-    from vtbt.robot.interfaces import Camera
-
-    b = MujocoBackend(robot=str(STATION))
-    vtbt_harness.run_tree({"tree": "look", "root": {"sequence": [READY]}}, backend=b, max_time_s=20.0)
-    bare = b.robot.part("front", Camera).capture(depth=True)
-    ep = b.episode_module  # the shirt as built: the free arm covered
-    b.episode_module = types.SimpleNamespace(labels=ep.labels, randomize=lambda model, data, rng: {})
+def test_as_a_guard_over_a_covered_arm_it_lets_the_walk_go_on(vtbt_harness, as_built):
+    b, bare = _bare_then_built(vtbt_harness, as_built)
     tree = _guard(0.3)
     tree["root"]["sequence"].remove(LOOK)
     res = vtbt_harness.run_tree(tree, backend=b, blackboard={"bare": bare}, max_time_s=25.0)

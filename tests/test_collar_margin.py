@@ -33,14 +33,11 @@ def test_margin_is_the_collar_past_the_tip_when_the_tool_is_high_enough(vtbt_har
     assert res.outputs["inside"] == 0.0  # the settled start hangs below the other arm
 
 
-def test_the_free_arm_is_inside_a_shirt_draped_on_both_arms(vtbt_harness):
-    import types
-
+def test_the_free_arm_is_inside_a_shirt_draped_on_both_arms(vtbt_harness, as_built):
     from vtbt.backends.mujoco.backend import MujocoBackend
 
     b = MujocoBackend(robot=str(STATION))
-    ep = b.episode_module  # the shirt as built, both shoulders on the arms: no half-inserted start
-    b.episode_module = types.SimpleNamespace(labels=ep.labels, randomize=lambda model, data, rng: {})
+    as_built(b)  # both shoulders on the arms: no half-inserted start
     res = vtbt_harness.run_tree(_tree(0.01), backend=b, max_time_s=1.0)
     assert res.status == "SUCCESS", res.reason
     assert res.outputs["inside"] == 1.0

@@ -9,8 +9,8 @@ hangs on both hanger arms after release, judged from the simulation state. The m
 height); each run in ``results.json`` also keeps how much of the free arm was inside the shirt as
 it was let go (``free_arm_inside``), what the front camera made of it (``free_arm_covered``) and
 whether the tree walked a second time after the camera saw the collar miss the tip
-(``walked_again``; the peak shear is then the larger of the two walks'). Per-step compute of the tracking update (Eq. 3 + Eq. 4) is
-timed in this process on the shipped field and demonstration.
+(``walked_again``; the peak shear is then the larger of the two walks'). Per-step compute of the
+tracking update (Eq. 3 + Eq. 4) is timed in this process on the shipped field and demonstration.
 
 Writes ``results.json`` (every run), ``table1.txt`` and ``fig10_<shirt>.png`` under ``--out``.
 Each finished run is also kept in ``--out/runs/`` under a key of its inputs (the tree with its

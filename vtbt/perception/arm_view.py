@@ -3,9 +3,9 @@
 The hanger is held by the other hand, so its pose is known (T-shirt paper, Sec. III-B) and so are
 the free arm's pixels in a fixed camera. Where the arm went inside the shirt, the shirt's front
 panel lies over it: those pixels change colour from what they showed while the arm was bare (a
-frame taken before the enclosing is the reference: no colour model of hanger or shirt is needed),
-and their depth does not grow. Pixels where something far nearer than a shirt on the arm appears
-(the robot) are not judged. A shirt lying wholly in front of the arm also hides it: this check
+frame taken before the enclosing is the reference: no colour model of hanger or shirt is needed).
+Depth only rules pixels out: where something far nearer than a shirt on the arm appears (the
+robot), they are not judged. A shirt lying wholly in front of the arm also hides it: this check
 cannot tell that from "inside"; it catches the arm left bare.
 """
 
@@ -27,10 +27,11 @@ def arm_pixels(K: np.ndarray, X_WC: np.ndarray, root: np.ndarray, tip: np.ndarra
                shape: tuple[int, int], window_px: int) -> list[tuple[int, int, float]]:
     """(column, row, depth) of the arm's sample points that project into the image."""
     R, t = np.asarray(X_WC)[:3, :3], np.asarray(X_WC)[:3, 3]
+    root, tip = np.asarray(root, float), np.asarray(tip, float)
     h, w = shape
     out = []
     for s in samples:
-        p = R.T @ (np.asarray(root, float) + s * (np.asarray(tip, float) - np.asarray(root, float)) - t)  # optical: z forward
+        p = R.T @ (root + s * (tip - root) - t)  # optical: z forward
         if p[2] <= 0:
             continue
         u, v = int(round(K[0, 0] * p[0] / p[2] + K[0, 2])), int(round(K[1, 1] * p[1] / p[2] + K[1, 2]))
