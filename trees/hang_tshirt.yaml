@@ -6,7 +6,8 @@ description: >
   inside the edge, closed as the grasp (search once more if the pads feel no shirt), walk the enclosing trajectory
   tracking the demonstration's shear (Algorithm 2; the force limit stops it and releases the shirt
   safely) while the front camera watches the free arm: still bare at the top of the lift, the
-  collar missed the tip, so lower the shirt back along the path and walk once more. Release, draw
+  collar missed the tip, so lower the shirt back along the path and walk once more, reaching
+  2.5 cm further. Release, draw
   the fingers out, report what the camera sees, and check from the scene that the shirt hangs on
   both hanger arms.
 robot: tshirt_hanging
@@ -75,7 +76,7 @@ root:
             parallel:
               - skill: force_tracking_enclose
                 name: walk
-                params: &walk                # the second walk (below) takes the same
+                params:                      # the second walk (below) takes the same, shifted
                   method: tracking
                   demo: skills/force_tracking_enclose/data/demo_medium.npz
                   field: skills/force_tracking_enclose/data/field_medium.pt
@@ -124,9 +125,25 @@ root:
                 parallel:
                   - skill: force_tracking_enclose
                     name: walk_2
-                    params: *walk
+                    params:                  # the first walk's, starting 2.5 cm further out: the same path brought the
+                      method: tracking       # collar back to the same miss (seeds 0, 2, 5); a collar pulled too little
+                      offset_m: [-0.025, 0.0]  # stays narrower than the hanger (the paper's Fig. 3)
+                      demo: skills/force_tracking_enclose/data/demo_medium.npz
+                      field: skills/force_tracking_enclose/data/field_medium.pt
+                      rpy_deg: [0.0, 90.0, 0.0]
+                      plane_y: 0.015
+                      force_limit_px: 14.0
+                      min_force_px: 1.5
+                      fit_informative_only: true
+                      prior_points: 2
+                      forget: 0.7
+                      horizon: 10
+                      max_step_m: 0.02
+                      max_shift_m: 0.03
+                      above_px: 3.0
+                      timeout_s: 300.0
                     inputs: {x_grasp: "{x_grasp}"}
-                    outputs: {peak_force_px: "{peak_force_px_2}", trajectory: "{trajectory}", forces: "{forces}", x_end: "{x_end}"}
+                    outputs: {peak_force_px: "{peak_force_px_2}", trajectory: "{trajectory_2}", forces: "{forces_2}", x_end: "{x_end}"}
                   - skill: collar_margin
                     name: margin_2
                     outputs: {margin_m: "{margin_m}", free_arm_inside: "{free_arm_inside}"}

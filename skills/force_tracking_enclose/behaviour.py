@@ -54,7 +54,8 @@ def tracker_options(params: dict[str, Any]) -> dict[str, Any]:
             "informative_only": bool(get("fit_informative_only")), "count_expected": bool(get("count_expected")),
             "prior_points": float(get("prior_points")),
             "horizon": int(get("horizon")), "max_step_m": float(get("max_step_m")), "forget": float(get("forget")),
-            "max_shift_m": float(get("max_shift_m")), "above_px": None if above < 0 else above}
+            "max_shift_m": float(get("max_shift_m")), "above_px": None if above < 0 else above,
+            "w0": np.asarray(get("offset_m"), float)}
 
 
 @register_skill("force_tracking_enclose")
@@ -72,8 +73,9 @@ class ForceTrackingEnclose(StepwiseSkill):
                         choices=("tracking", "fixed", "gradient")),
         "demo": Param("str", REQUIRED, "demonstration file (vtbt collect tshirt-demo): X_d, F_d"),
         "field": Param("str", "", "tactile field N_o (vtbt train tactile-field); tracking only"),
-        "offset_m": Param("vec2", [0.0, 0.0], "fixed: walk the trajectory shifted by this (dx, dz; m) - dataset D is "
-                          "collected along shifted copies of the demonstration"),
+        "offset_m": Param("vec2", [0.0, 0.0], "walk the trajectory shifted by this (dx, dz; m): fixed walks it so (dataset "
+                          "D is collected along shifted copies of the demonstration); tracking starts Eq. 4's shift w "
+                          "from it (a second walk that must stretch the collar further than the first)"),
         "affine": Param("bool", False, "Eq. 4 with a full affine M instead of M = I"),
         "min_force_px": Param("float", 0.2, "tracking: Eq. 3 starts once 6 readings exceed this (the paper: 0.2)",
                               range=(0.0, None)),
@@ -136,6 +138,10 @@ class ForceTrackingEnclose(StepwiseSkill):
                 raise VtbtError("force_tracking_enclose: method 'tracking' needs param 'field' (vtbt train tactile-field)")
             from .train import load_field
 
+            if np.abs(self.p["offset_m"]).max() > self.p["max_shift_m"]:
+                raise VtbtError(f"force_tracking_enclose: offset_m {list(self.p['offset_m'])} is beyond max_shift_m "
+                                f"{self.p['max_shift_m']:g}: Eq. 4 would clip it at its first step")
+
             self.field = load_field(self.p["field"])
 
     def initialise(self) -> None:
@@ -170,7 +176,7 @@ class ForceTrackingEnclose(StepwiseSkill):
         self.origin = np.asarray(self.read("x_grasp"), float)
         method = self.p["method"]
         tracker = ForceTracker(self.field, self.X_d, self.F_d, **tracker_options(self.p)) if method == "tracking" else None
-        offset = np.asarray(self.p["offset_m"], float) if method == "fixed" else np.zeros(2)
+        offset = np.asarray(self.p["offset_m"], float) if method != "gradient" else np.zeros(2)
         x = self.X_d[0] + offset
         w = np.zeros(2)
         for t in range(len(self.X_d)):

@@ -9,7 +9,8 @@ hangs on both hanger arms after release, judged from the simulation state. The m
 height); each run in ``results.json`` also keeps how much of the free arm was inside the shirt as
 it was let go (``free_arm_inside``), what the front camera made of it (``free_arm_covered``) and
 whether the tree walked a second time after the camera saw the collar miss the tip
-(``walked_again``; the peak shear is then the larger of the two walks'). Per-step compute of the
+(``walked_again``; the peak shear is then the larger of the two walks', and the second walk's
+profile is kept beside the first's, which Fig. 10 shows). Per-step compute of the
 tracking update (Eq. 3 + Eq. 4) is timed in this process on the shipped field and demonstration.
 
 Writes ``results.json`` (every run), ``table1.txt`` and ``fig10_<shirt>.png`` under ``--out``.
@@ -65,6 +66,7 @@ def run_one(doc: dict, robot: str, seed: int, max_time_s: float = 400.0) -> dict
             "free_arm_inside": bb.get("free_arm_inside"), "free_arm_covered": bb.get("free_arm_covered"),
             "walked_again": bb.get("peak_force_px_2") is not None,
             "forces": bb.get("forces", []), "trajectory": bb.get("trajectory", []),
+            "forces_2": bb.get("forces_2", []), "trajectory_2": bb.get("trajectory_2", []),
             "x_grasp": bb.get("x_grasp"), "verdict": said[-1] if said else ""}
 
 

@@ -238,15 +238,16 @@ class ForceTracker:
     and ``prior_points`` (see :func:`fit_affine`), ``horizon`` (Eq. 4 over the next waypoints
     only, not the whole remainder: far points lie where D has no samples and the field
     extrapolates), ``max_step_m`` (how much the shift may change per waypoint), ``max_shift_m`` (how far
-    it may go in all: where D has samples), ``forget`` and ``count_expected`` (see :func:`fit_affine`) and
-    ``above_px`` (see :func:`shift_trajectory`).
+    it may go in all: where D has samples), ``forget`` and ``count_expected`` (see :func:`fit_affine`),
+    ``above_px`` (see :func:`shift_trajectory`) and ``w0`` (the shift the walk starts from; the paper's
+    is zero).
     """
 
     def __init__(self, No: TactileField, X_d: np.ndarray, F_d: np.ndarray, *, affine: bool = False,
                  min_points: int = 6, min_force_n: float = 0.2, iters: int = 8, max_step_m: float = 0.01,
                  informative_only: bool = False, prior_points: float = 0.0, horizon: int = 0,
                  forget: float = 1.0, max_shift_m: float = 0.1, above_px: float | None = None,
-                 count_expected: bool = False):
+                 count_expected: bool = False, w0: np.ndarray | None = None):
         self.No, self.X_d, self.F_d = No, np.asarray(X_d, float), np.asarray(F_d, float)
         self.affine, self.min_points, self.min_force_n, self.iters = affine, min_points, min_force_n, iters
         self.max_step_m = max_step_m  # a fit on the first few, nearly equal readings is ill-conditioned
@@ -257,7 +258,7 @@ class ForceTracker:
         self.X_run: list[np.ndarray] = []
         self.F_run: list[np.ndarray] = []
         self.P_run: list[np.ndarray] = []  # N_o at each visited waypoint
-        self.w = np.zeros(2)
+        self.w = np.zeros(2) if w0 is None else np.asarray(w0, float).copy()  # a walk may start shifted
         self.M = np.eye(2)
         self.A, self.b, self.active = np.eye(2), np.zeros(2), False
 
@@ -266,7 +267,7 @@ class ForceTracker:
         return len(self.X_d)
 
     def first_waypoint(self) -> np.ndarray:
-        return self.X_d[0].copy()
+        return self.X_d[0] + self.w
 
     def next_waypoint(self, t: int, x_t: np.ndarray, F_t: np.ndarray) -> np.ndarray | None:
         """Record the force measured at waypoint ``t`` (0-based); the next waypoint, None at the end."""
@@ -276,7 +277,7 @@ class ForceTracker:
         if t + 1 >= self.steps:
             return None
         if t + 1 < self.min_points:  # the paper: the demonstration's own next point while t < 6
-            return self.X_d[t + 1].copy()
+            return self.X_d[t + 1] + self.w
         self.A, self.b, self.active = fit_affine(self.No, np.array(self.X_run), np.array(self.F_run),
                                                  min_points=self.min_points, min_force_n=self.min_force_n,
                                                  nominal=np.array(self.P_run), informative_only=self.informative_only,

@@ -38,6 +38,13 @@ def save_field(model: TactileField, path: str, card: dict) -> None:
 
 
 def load_field(path: str) -> TactileField:
+    """``path`` relative to the working directory, else to the project root (as the demonstration)."""
+    from .demo import resolve
+
+    try:
+        path = str(resolve(path))
+    except VtbtError:
+        pass  # missing: said below, with the command that makes one
     try:
         state = torch.load(path, weights_only=True, map_location="cpu")
     except FileNotFoundError:

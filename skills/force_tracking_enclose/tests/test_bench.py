@@ -15,7 +15,10 @@ def test_the_bench_tree_is_the_task_tree_with_the_method_and_the_search_height_c
     assert walk_node(out)["params"]["method"] == "fixed"
     walks = walk_nodes(out)  # the walk, and the walk again after the camera saw the collar miss
     assert [w["name"] for w in walks] == ["walk", "walk_2"] and all(w["params"]["method"] == "fixed" for w in walks)
-    assert walks[1]["params"]["plane_y"] == walks[0]["params"]["plane_y"]
+    first, second = (dict(w["params"]) for w in walk_nodes(doc))
+    assert second.pop("offset_m")[0] < 0 and "offset_m" not in first  # the walk again reaches further out ...
+    assert second == first  # ... and is otherwise the first walk: the tree spells its params out twice
+    assert walks[1]["outputs"]["forces"] != walks[0]["outputs"]["forces"]  # both profiles are kept
     assert [w["params"]["method"] for w in walk_nodes(doc)] == ["tracking", "tracking"]  # the shipped tree is untouched
     for k in ("ready", "search_left", "search_right", "wide_left", "wide_right"):
         a, b = doc["blackboard"][k], out["blackboard"][k]

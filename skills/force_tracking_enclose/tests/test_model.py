@@ -170,3 +170,20 @@ def test_algorithm_2_counting_expected_pulls_corrects_a_shirt_that_pulls_less(no
     first_both, err_both = walk(count_expected=True)
     assert first_both < first_read  # measured: waypoint 13 vs 17
     assert err_both < 0.9 * fixed and err_both < 0.9 * err_read, (err_both, err_read, fixed)  # 0.78 vs 0.93, 0.92
+
+
+def test_a_walk_started_shifted_keeps_its_shift_where_the_shirt_pulls_as_the_field_says(nominal):
+    """``w0``: a second walk that must stretch the collar further starts from a shift; Eq. 4 then
+    moves it only by what the forces ask for (above_px: only to pull less)."""
+    No, _, _ = nominal
+    X_d, F_d = demo(No)
+    w0 = np.array([-0.02, 0.0])
+    tracker = ForceTracker(No, X_d, F_d, w0=w0, above_px=3.0)
+    path = [tracker.first_waypoint()]
+    for t in range(tracker.steps):
+        nxt = tracker.next_waypoint(t, path[-1], No.numpy(path[-1][None])[0])
+        if nxt is None:
+            break
+        path.append(nxt)
+    assert len(path) == len(X_d)
+    np.testing.assert_allclose(np.array(path) - X_d, np.tile(w0, (len(X_d), 1)), atol=1e-9)

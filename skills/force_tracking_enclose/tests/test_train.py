@@ -46,3 +46,12 @@ def test_bad_datasets_are_named(tmp_path):
     (tmp_path / "junk.pt").write_text("not a checkpoint")
     with pytest.raises(VtbtError, match="not a tactile field checkpoint"):
         load_field(str(tmp_path / "junk.pt"))
+
+
+def test_the_shipped_field_loads_by_its_project_path_from_any_directory(tmp_path, monkeypatch):
+    """Trees name it relative to the project (as the demonstration): `vtbt run` from elsewhere."""
+    monkeypatch.chdir(tmp_path)
+    model = load_field("skills/force_tracking_enclose/data/field_medium.pt")
+    assert sum(p.numel() for p in model.parameters()) > 100_000  # the 3 x 256 MLP
+    with pytest.raises(VtbtError, match="no tactile field at nope.pt"):
+        load_field("nope.pt")
