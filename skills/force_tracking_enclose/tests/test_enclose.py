@@ -210,3 +210,17 @@ def test_a_walk_halted_beside_it_keeps_what_it_walked_and_retraces_it(tmp_path, 
     traj = np.array(res.outputs["trajectory"])
     assert 2 <= len(traj) < 8  # halted part way along the 9 cm path
     assert np.linalg.norm(np.array(res.outputs["back"]) - GRASP) < 0.005  # back at the grasp
+
+
+def test_tracking_started_shifted_walks_the_shifted_path(learned, vtbt_harness):
+    """The hanging tree's walk again: the demonstration shifted (offset_m is where Eq. 4 starts);
+    on the trained strip nothing pulls 5 px over the demonstration (above_px), so the shift stays."""
+    d, _, _ = learned
+    X_d = np.load(d / "demo.npz")["X_d"]
+    shift = np.array([-0.01, -0.01])
+    res = vtbt_harness.run_tree(grasp_then(enclose("tracking", str(d / "demo.npz"), field=str(d / "field.pt"),
+                                                   offset_m=shift.tolist(), above_px=5.0)),
+                                robot=strip_setup(d / "s", 2e5), max_time_s=60)
+    assert res.status == "SUCCESS", res.reason
+    T = np.array(res.outputs["trajectory"]) - np.array(GRASP)[[0, 2]]
+    assert len(T) == len(X_d) and np.abs(T - (X_d + shift)).max() < 0.004
