@@ -139,8 +139,8 @@ class ForceTrackingEnclose(StepwiseSkill):
             from .train import load_field
 
             if np.abs(self.p["offset_m"]).max() > self.p["max_shift_m"]:
-                raise VtbtError(f"force_tracking_enclose: offset_m {list(self.p['offset_m'])} is beyond max_shift_m "
-                                f"{self.p['max_shift_m']:g}: Eq. 4 would clip it at its first step")
+                raise VtbtError(f"node '{self.name}' (force_tracking_enclose): offset_m {list(self.p['offset_m'])} is "
+                                f"beyond max_shift_m {self.p['max_shift_m']:g}: Eq. 4 would clip it at its first step")
 
             self.field = load_field(self.p["field"])
 

@@ -224,3 +224,14 @@ def test_tracking_started_shifted_walks_the_shifted_path(learned, vtbt_harness):
     assert res.status == "SUCCESS", res.reason
     T = np.array(res.outputs["trajectory"]) - np.array(GRASP)[[0, 2]]
     assert len(T) == len(X_d) and np.abs(T - (X_d + shift)).max() < 0.004
+
+
+def test_a_tracking_offset_beyond_the_shift_limit_is_refused_before_the_arm_moves(tmp_path, vtbt_harness):
+    (tmp_path / "path.yaml").write_text(PATH)
+    from vtbt.errors import VtbtError
+
+    tree = {"tree": "t", "root": {**enclose("tracking", str(tmp_path / "path.yaml"), field="unused.pt",
+                                            offset_m=[-0.05, 0.0], max_shift_m=0.03), "name": "reach"}}
+    tree["blackboard"] = {"grasp": GRASP}
+    with pytest.raises(VtbtError, match=r"node 'reach'.*offset_m \[-0.05, 0.0\] is beyond max_shift_m 0.03"):
+        vtbt_harness.run_tree(tree, robot=strip_setup(tmp_path / "s", 2e5), max_time_s=5)
