@@ -126,8 +126,8 @@ root:
                   - skill: force_tracking_enclose
                     name: walk_2
                     params:                  # the first walk's, starting 2.5 cm further out: the same path brought the
-                      method: tracking       # collar back to the same miss (seeds 0, 2, 5); a collar pulled too little
-                      offset_m: [-0.025, 0.0]  # stays narrower than the hanger (the paper's Fig. 3)
+                      method: tracking       # collar back to the same miss (seeds 0, 2, 5); this one hangs seed 2
+                      offset_m: [-0.025, 0.0]  # (0 and 5 still miss: the collar reaches the tip as a closed slit)
                       demo: skills/force_tracking_enclose/data/demo_medium.npz
                       field: skills/force_tracking_enclose/data/field_medium.pt
                       rpy_deg: [0.0, 90.0, 0.0]
