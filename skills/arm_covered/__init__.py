@@ -1,4 +1,4 @@
-"""``arm_covered``: whether the front camera sees the free hanger arm behind the shirt (depth)."""
+"""``arm_covered``: whether the front camera sees the free hanger arm behind the shirt."""
 
 from .behaviour import ArmCovered
 

@@ -30,9 +30,10 @@ from vtbt.bt.ports import Param, Port
 from vtbt.bt.registry import register_skill
 from vtbt.bt.skill import Skill
 from vtbt.errors import VtbtError
+from vtbt.perception.pinhole import backproject
 from vtbt.robot.interfaces import Arm, Camera, ClothLock, Gripper, TactileSensor
 
-from .geometry import backproject, collar_grasp_point, edge_grasp_point, local_normal
+from .geometry import collar_grasp_point, edge_grasp_point, local_normal
 
 _MODELS: dict[str, Any] = {}  # weights path -> loaded model (load once per process)
 

@@ -40,10 +40,10 @@ from vtbt.bt.ports import Param, Port
 from vtbt.bt.registry import register_skill
 from vtbt.commands import register_command
 from vtbt.errors import VtbtError
+from vtbt.perception.pinhole import project
 from vtbt.robot.interfaces import Arm, Camera, Episode, SceneTruth
 
 from . import coco
-from .geometry import project
 
 NX, NY = 20, 27  # gown grid columns and rows (robots/dressing_gown/scene.xml); vertex = ix * NY + iy
 

@@ -25,9 +25,10 @@ import numpy as np
 
 from vtbt.commands import register_command
 from vtbt.errors import VtbtError
+from vtbt.perception.pinhole import backproject
 
 from . import coco
-from .geometry import backproject, collar_grasp_point
+from .geometry import collar_grasp_point
 
 TARGETS = {"collar_ap50": 0.8, "median_grasp_error_cm": 2.0, "s_per_image": 0.3}
 

@@ -1,5 +1,5 @@
-"""Pixels <-> world points with a pinhole camera, and the grasp points the skill and the evaluation
-choose from segmentation masks (numpy only).
+"""The grasp points the skill and the evaluation choose from segmentation masks, back-projected
+with depth (``vtbt.perception.pinhole``; numpy only).
 
 Grasp rule (Sec. IV-D, Fig. 5a-b of the dressing paper): the first hand grasps the collar *near the
 hanging point*; the second hand grasps the segmented edge *next to the first hand*.
@@ -19,28 +19,6 @@ hanging point*; the second hand grasps the segmented edge *next to the first han
 from __future__ import annotations
 
 import numpy as np
-
-
-def backproject(mask: np.ndarray, depth_m: np.ndarray, K: np.ndarray, X_WC: np.ndarray,
-                max_depth_m: float = 5.0) -> np.ndarray:
-    """World points (N x 3) of a mask's pixels with valid depth."""
-    v, u = np.nonzero(mask)
-    z = depth_m[v, u].astype(float)
-    ok = (z > 0.05) & (z < max_depth_m)
-    u, v, z = u[ok], v[ok], z[ok]
-    x = (u - K[0, 2]) / K[0, 0] * z
-    y = (v - K[1, 2]) / K[1, 1] * z
-    pc = np.stack([x, y, z], axis=1)
-    return pc @ X_WC[:3, :3].T + X_WC[:3, 3]
-
-
-def project(P_W: np.ndarray, K: np.ndarray, X_WC: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Pixels (N x 2, u v) and optical depths (N) of world points."""
-    P = np.atleast_2d(P_W)
-    pc = (P - X_WC[:3, 3]) @ X_WC[:3, :3]
-    z = pc[:, 2]
-    uv = (pc @ K.T)[:, :2] / np.maximum(z[:, None], 1e-9)
-    return uv, z
 
 
 def collar_grasp_point(points_W: np.ndarray, edges_W: list[np.ndarray] | None = None, band_m: float = 0.02,

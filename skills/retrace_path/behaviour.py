@@ -6,10 +6,11 @@ it did at the grasp and the walk can be tried again.
 
 from __future__ import annotations
 
-from typing import Any, Iterator
+from typing import Iterator
 
 import numpy as np
 
+from skills.common.motion import PartSkill
 from skills.common.poses import pose
 from skills.common.stepwise import StepwiseSkill
 from vtbt.bt.ports import Param, Port
@@ -31,7 +32,7 @@ def back_along(points: np.ndarray, step_m: float) -> np.ndarray:
 
 
 @register_skill("retrace_path")
-class RetracePath(StepwiseSkill):
+class RetracePath(StepwiseSkill, PartSkill):
     """Move the tool back along ``trajectory`` (world x, z in the plane ``y = plane_y``, as
     ``force_tracking_enclose`` writes it) to its first point; SUCCESS there."""
 
@@ -45,22 +46,18 @@ class RetracePath(StepwiseSkill):
     }
     inputs = {"trajectory": Port("list", "points reached, world (x, z), first to last")}
     outputs = {"reached": Port("vec3", "where the tool ended (world, m)")}
-
-    def setup(self, **kwargs: Any) -> None:
-        if self.ctx.robot is None:
-            raise VtbtError(f"skill '{self.skill_name}' needs a robot")
-        self.arm = self.ctx.robot.part(self.p["arm"], Arm)
+    part_kind = Arm
 
     def steps(self) -> Iterator[None]:
         pts = np.asarray(self.read("trajectory"), float)
         if pts.ndim != 2 or pts.shape[1] != 2 or len(pts) == 0:
             raise VtbtError(f"trajectory must be a list of (x, z) points, got shape {pts.shape}")
         for x, z in back_along(pts, self.p["step_m"]):
-            yield from self.wait(self.arm.move_linear(pose(np.array([x, self.p["plane_y"], z]), self.p["rpy_deg"]),
-                                                      speed_m_s=self.p["speed_m_s"]))
+            yield from self.wait(self.part.move_linear(pose(np.array([x, self.p["plane_y"], z]), self.p["rpy_deg"]),
+                                                       speed_m_s=self.p["speed_m_s"]))
 
     def finished(self, ok: bool) -> None:
-        self.write("reached", [float(v) for v in self.arm.fk()[:3, 3]])
+        self.write("reached", [float(v) for v in self.part.fk()[:3, 3]])
 
     def stop_motion(self, reason: str) -> None:
-        self.arm.stop(reason)
+        self.part.stop(reason)

@@ -15,6 +15,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .pinhole import project
+
 
 @dataclass(frozen=True)
 class ArmView:
@@ -26,17 +28,13 @@ class ArmView:
 def arm_pixels(K: np.ndarray, X_WC: np.ndarray, root: np.ndarray, tip: np.ndarray, samples: tuple[float, ...],
                shape: tuple[int, int], window_px: int) -> list[tuple[int, int, float]]:
     """(column, row, depth) of the arm's sample points that project into the image."""
-    R, t = np.asarray(X_WC)[:3, :3], np.asarray(X_WC)[:3, 3]
     root, tip = np.asarray(root, float), np.asarray(tip, float)
+    uv, z = project(root + np.asarray(samples, float)[:, None] * (tip - root), np.asarray(K), np.asarray(X_WC))
     h, w = shape
     out = []
-    for s in samples:
-        p = R.T @ (root + s * (tip - root) - t)  # optical: z forward
-        if p[2] <= 0:
-            continue
-        u, v = int(round(K[0, 0] * p[0] / p[2] + K[0, 2])), int(round(K[1, 1] * p[1] / p[2] + K[1, 2]))
-        if window_px <= u < w - window_px and window_px <= v < h - window_px:
-            out.append((u, v, float(p[2])))
+    for (u, v), d in zip(np.round(uv).astype(int), z):
+        if d > 0 and window_px <= u < w - window_px and window_px <= v < h - window_px:
+            out.append((int(u), int(v), float(d)))
     return out
 
 

@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 
 from skills.mask_rcnn_grasp import coco
-from skills.mask_rcnn_grasp.geometry import backproject, collar_grasp_point, edge_grasp_point, project
+from skills.mask_rcnn_grasp.geometry import collar_grasp_point, edge_grasp_point
+from vtbt.perception.pinhole import backproject, project
 
 
 @pytest.mark.parametrize("seed", range(5))

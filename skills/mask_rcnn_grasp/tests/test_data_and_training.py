@@ -10,7 +10,7 @@ import pytest
 
 from skills.mask_rcnn_grasp import coco
 from skills.mask_rcnn_grasp.collect import collect_main
-from skills.mask_rcnn_grasp.geometry import backproject
+from vtbt.perception.pinhole import backproject
 from vtbt.errors import VtbtError
 
 
