@@ -102,3 +102,21 @@ def test_runs_started_in_the_same_second_get_their_own_log_folders(tmp_path):
     dirs = [_fresh_log_dir(base) for _ in range(3)]
     assert dirs == [base, base + "-2", base + "-3"]
     assert all(Path(d).is_dir() for d in dirs)
+
+
+SEARCH = "{x_left: [0.58, -0.03, 0.46], x_right: [0.74, -0.03, 0.46]}"
+
+
+@pytest.mark.parametrize("skill, params, inputs", [
+    ("cloth_held", "{pads: [left_pad], locks: [cloth_lock]}", "{}"),
+    ("tactile_binary_search_grasp", "{}", SEARCH),
+    ("force_tracking_enclose", "{demo: skills/force_tracking_enclose/data/demo_medium.npz, method: fixed}",
+     "{x_grasp: [0.74, -0.03, 0.46]}"),
+    ("mask_rcnn_grasp", "{}", "{}"),
+    ("move_to_pose", "{}", "{position: [0.5, 0.0, 0.5]}"),
+])
+def test_a_skill_that_needs_a_robot_says_how_to_give_it_one(tmp_path, skill, params, inputs):
+    (tmp_path / "t.yaml").write_text(f"tree: t\nroot: {{skill: {skill}, params: {params}, inputs: {inputs}}}\n")
+    p = vtbt("run", str(tmp_path / "t.yaml"), "--record", str(tmp_path / "r"))
+    assert p.returncode == 2, p.stdout + p.stderr
+    assert f"skill '{skill}' needs a robot: run with --robot or set 'robot:' in the tree" in p.stderr

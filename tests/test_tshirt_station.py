@@ -128,3 +128,24 @@ def test_a_pinch_on_the_shirt_is_felt_and_held_and_open_fingers_hold_nothing(vtb
     assert np.linalg.norm(patch() - before, axis=1).max() < 0.003
     b.run_until(b.robot.part("gripper", Gripper).open())
     assert lock.vertex < 0
+
+
+@pytest.mark.parametrize("dz", [-0.02, 0.02])
+def test_the_tree_reaches_its_search_line_without_touching_the_hanger(vtbt_harness, dz):
+    """The bench moves the search line +-2 cm (Fig. 8): the hanging tree's joint motion to its ready
+    pose must clear the free tip at either end (measured: 3 cm up, the pads hit it)."""
+    import yaml
+
+    from skills.force_tracking_enclose.collect import search_line_moved
+    from vtbt.backends.mujoco.backend import MujocoBackend
+
+    doc = yaml.safe_load((STATION.parents[1] / "trees" / "hang_tshirt.yaml").read_text())
+    first = doc["root"]["sequence"]
+    upto = next(i for i, n in enumerate(first) if n.get("name") == "to_ready")
+    doc["root"] = {"sequence": first[:upto + 1]}
+    doc["blackboard"] = search_line_moved(doc["blackboard"], lambda z: z + dz)
+    b = MujocoBackend(robot=str(STATION / "setup.yaml"))
+    res = vtbt_harness.run_tree(doc, backend=b, max_time_s=20)
+    assert res.status == "SUCCESS", res.reason
+    tcp = b.data.xpos[b.model.body("kinova_gen3_2f140/gripper_base").id]
+    assert tcp[2] == pytest.approx(doc["blackboard"]["ready"][2], abs=0.005)

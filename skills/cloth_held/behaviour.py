@@ -1,9 +1,9 @@
 from py_trees.common import Status
 
+from skills.common.motion import robot_of
 from vtbt.bt.ports import Param, Port
 from vtbt.bt.registry import register_skill
 from vtbt.bt.skill import Skill
-from vtbt.errors import VtbtError
 from vtbt.robot.interfaces import ClothLock, TactileSensor
 
 
@@ -27,9 +27,7 @@ class ClothHeld(Skill):
     outputs = {"normal_forces_n": Port("list", "each pad's normal force at the end, N")}
 
     def setup(self, **kwargs) -> None:
-        robot = self.ctx.robot
-        if robot is None:
-            raise VtbtError("skill 'cloth_held' needs a robot")
+        robot = robot_of(self)
         self.sensors = [robot.part(n, TactileSensor) for n in self.p["pads"]]
         self.locks = [robot.part(n, ClothLock) for n in self.p["locks"]]
 

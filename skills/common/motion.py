@@ -17,6 +17,14 @@ from vtbt.errors import VtbtError
 from vtbt.robot.messages import MotionStatus
 
 
+def robot_of(skill: Skill) -> Any:
+    """The run's robot; a tree run without one (no ``--robot``, no ``robot:``) is told how to give it."""
+    robot = skill.ctx.robot
+    if robot is None:
+        raise VtbtError(f"skill '{skill.skill_name}' needs a robot: run with --robot or set 'robot:' in the tree")
+    return robot
+
+
 class PartSkill(Skill):
     """A skill that uses one robot part, named by a param, checked against an interface at setup."""
 
@@ -24,10 +32,7 @@ class PartSkill(Skill):
     part_kind: Any = None  # the interface it must satisfy
 
     def setup(self, **kwargs: Any) -> None:
-        robot = self.ctx.robot
-        if robot is None:
-            raise VtbtError(f"skill '{self.skill_name}' needs a robot: run with --robot or set 'robot:' in the tree")
-        self.part = robot.part(self.p[self.part_param], self.part_kind)
+        self.part = robot_of(self).part(self.p[self.part_param], self.part_kind)
 
 
 class MotionSkill(PartSkill):

@@ -23,6 +23,7 @@ from typing import Any, Iterator
 
 import numpy as np
 
+from skills.common.motion import robot_of
 from skills.common.poses import pose
 from skills.common.stepwise import StepwiseSkill
 from vtbt.bt.ports import REQUIRED, Param, Port
@@ -123,9 +124,7 @@ class ForceTrackingEnclose(StepwiseSkill):
 
     def _parts(self) -> None:
         """The arm that walks and the pad that feels (shared with the dataset scan)."""
-        robot = self.ctx.robot
-        if robot is None:
-            raise VtbtError(f"skill '{self.skill_name}' needs a robot")
+        robot = robot_of(self)
         self.arm = robot.part(self.p["arm"], Arm)
         self.pad = robot.part(self.p["pad"], TactileSensor)
 

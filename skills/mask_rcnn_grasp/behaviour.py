@@ -26,6 +26,7 @@ from typing import Any
 import numpy as np
 from py_trees.common import Status
 
+from skills.common.motion import robot_of
 from vtbt.bt.ports import Param, Port
 from vtbt.bt.registry import register_skill
 from vtbt.bt.skill import Skill
@@ -114,9 +115,7 @@ class MaskRcnnGrasp(Skill):
     }
 
     def setup(self, **kwargs: Any) -> None:
-        robot = self.ctx.robot
-        if robot is None:
-            raise VtbtError("skill 'mask_rcnn_grasp' needs a robot (e.g. --robot dressing_gown)")
+        robot = robot_of(self)
         self.camera = robot.part(self.p["camera"], Camera)
         arms = list(self.p["arms"])
         if len(arms) != 2:

@@ -34,6 +34,7 @@ from typing import Any, Iterator
 
 import numpy as np
 
+from skills.common.motion import robot_of
 from skills.common.poses import pose
 from skills.common.stepwise import StepwiseSkill
 from vtbt.bt.ports import Param, Port
@@ -88,9 +89,7 @@ class TactileBinarySearchGrasp(StepwiseSkill):
     }
 
     def setup(self, **kwargs: Any) -> None:
-        robot = self.ctx.robot
-        if robot is None:
-            raise VtbtError("skill 'tactile_binary_search_grasp' needs a robot")
+        robot = robot_of(self)
         self.arm = robot.part(self.p["arm"], Arm)
         self.grip = robot.part(self.p["gripper"], Gripper)
         self.pad = robot.part(self.p["pad"], TactileSensor)
