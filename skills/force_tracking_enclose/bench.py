@@ -41,6 +41,7 @@ from .demo import resolve
 
 SHIRTS = ["medium", "soft_small", "soft_large", "stiff_small", "stiff_large"]
 METHODS = {"proposed": "tracking", "fixed": "fixed"}
+VERDICT_LINES = ("SUCCESS", "FAILURE", "HALTED", "failed:", "vtbt: error")
 
 
 def _setup(shirt: str) -> str:
@@ -56,10 +57,15 @@ def tree_for(doc: dict, method: str, search_dz: float) -> dict:
     return doc
 
 
+def verdict_of(said: str) -> str:
+    """What ``vtbt run`` said of the outcome: its status line and the failed node's reason (not the
+    log's path, not a library's warnings)."""
+    return " ".join(line.strip() for line in said.splitlines() if line.strip().startswith(VERDICT_LINES))
+
+
 def run_one(doc: dict, robot: str, seed: int, max_time_s: float = 400.0) -> dict[str, Any]:
     t0 = time.perf_counter()
     rc, bb, said_text = run_tree(doc, robot, seed, max_time_s)
-    said = said_text.splitlines()
     return {"success": rc == 0, "rc": rc, "wall_s": time.perf_counter() - t0,
             "margin_m": bb.get("margin_m"),
             "peak_force_px": max((bb[k] for k in ("peak_force_px", "peak_force_px_2") if bb.get(k) is not None), default=None),
@@ -67,7 +73,7 @@ def run_one(doc: dict, robot: str, seed: int, max_time_s: float = 400.0) -> dict
             "walked_again": bb.get("peak_force_px_2") is not None,
             "forces": bb.get("forces", []), "trajectory": bb.get("trajectory", []),
             "forces_2": bb.get("forces_2", []), "trajectory_2": bb.get("trajectory_2", []),
-            "x_grasp": bb.get("x_grasp"), "verdict": said[-1] if said else ""}
+            "x_grasp": bb.get("x_grasp"), "verdict": verdict_of(said_text)}
 
 
 def run_key(tree: dict, setup: str, files: list[str], seed: int) -> str:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import yaml
 
-from skills.force_tracking_enclose.bench import _table, tree_for, walk_node
+from skills.force_tracking_enclose.bench import _table, tree_for, verdict_of, walk_node
 from skills.force_tracking_enclose.collect import TREE, walk_nodes
 from skills.force_tracking_enclose.demo import resolve
 
@@ -65,3 +65,12 @@ def test_the_timed_tracker_is_set_up_as_the_tree_sets_it():
     opts = tracker_options(params)
     assert opts["horizon"] == params["horizon"] and opts["above_px"] == params["above_px"]
     assert tracker_options({})["above_px"] is None and tracker_options({})["forget"] == 1.0  # the paper's defaults
+
+
+def test_a_runs_verdict_is_what_vtbt_said_of_the_outcome():
+    said = ("libEGL warning: something\nFAILURE: 'hang_tshirt' after 9000 ticks, 180.000 s robot time (600.0 s wall)\n"
+            "  failed: hang_tshirt/hangs_on_both_arms: hanger arms inside the shirt: left 0%, right 100%\n"
+            "  log: runs/hang_tshirt-20261218-024408/events.jsonl  (vtbt log runs/hang_tshirt-20261218-024408)")
+    v = verdict_of(said)
+    assert v.startswith("FAILURE: 'hang_tshirt'") and v.endswith("left 0%, right 100%")
+    assert "log:" not in v and "warning" not in v
