@@ -134,12 +134,10 @@ def test_a_pinch_on_the_shirt_is_felt_and_held_and_open_fingers_hold_nothing(vtb
 def test_the_tree_reaches_its_search_line_without_touching_the_hanger(vtbt_harness, dz):
     """The bench moves the search line +-2 cm (Fig. 8): the hanging tree's joint motion to its ready
     pose must clear the free tip at either end (measured: 3 cm up, the pads hit it)."""
-    import yaml
-
-    from skills.force_tracking_enclose.collect import search_line_moved
+    from skills.force_tracking_enclose.collect import search_line_moved, task_tree
     from vtbt.backends.mujoco.backend import MujocoBackend
 
-    doc = yaml.safe_load((STATION.parents[1] / "trees" / "hang_tshirt.yaml").read_text())
+    doc = task_tree()
     first = doc["root"]["sequence"]
     upto = next(i for i, n in enumerate(first) if n.get("name") == "to_ready")
     doc["root"] = {"sequence": first[:upto + 1]}

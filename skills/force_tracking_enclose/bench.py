@@ -36,7 +36,7 @@ import numpy as np
 from vtbt.commands import register_command
 from vtbt.errors import VtbtError
 
-from .collect import TREE, run_tree, search_line_moved, walk_node, walk_nodes, write_atomic
+from .collect import run_tree, search_line_moved, task_tree, walk_node, walk_nodes, write_atomic
 from .demo import resolve
 
 SHIRTS = ["medium", "soft_small", "soft_large", "stiff_small", "stiff_large"]
@@ -182,7 +182,6 @@ def _write(path: Path, text: str) -> None:
 
 @register_command("bench", "hanging", "Table I and Fig. 10 of the T-shirt paper: proposed vs fixed-position on five shirts")
 def bench_hanging(argv: list[str]) -> int:
-    import yaml
     from tqdm import tqdm
 
     ap = argparse.ArgumentParser(prog="vtbt bench hanging")
@@ -194,7 +193,7 @@ def bench_hanging(argv: list[str]) -> int:
     ns = ap.parse_args(argv)
     from .behaviour import ForceTrackingEnclose, tracker_options
 
-    doc = yaml.safe_load(resolve(TREE).read_text())
+    doc = task_tree()
     walk = walk_node(doc)
     demo, field = walk["params"]["demo"], walk["params"]["field"]
     limit = float(walk["params"].get("force_limit_px", ForceTrackingEnclose.params["force_limit_px"].default))  # the walk's own

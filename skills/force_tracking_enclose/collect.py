@@ -31,16 +31,21 @@ TOOL = [0.0, 90.0, 0.0]
 GRASPED = "find_and_grasp"  # the tree's step that ends with the shirt held
 
 
+def task_tree() -> dict[str, Any]:
+    """The hanging task tree (``TREE``) as a document, found from any working folder."""
+    import yaml
+
+    from .demo import resolve
+
+    return yaml.safe_load(resolve(TREE).read_text())
+
+
 def _grasp_part(search_z: float | None) -> tuple[dict[str, Any], list[dict[str, Any]], dict[str, Any]]:
     """The hanging tree's own first steps, up to the felt grasp (``find_and_grasp``; its blackboard
     and tick rate too: the cloth is chaotic enough that another tick rate gives another grasp), so
     that the demonstration and D start from the grasp the task itself makes; ``search_z`` moves
     the search line (and the ready pose) to another height."""
-    import yaml
-
-    from .demo import resolve
-
-    doc = yaml.safe_load(resolve(TREE).read_text())
+    doc = task_tree()
     steps = doc["root"]["sequence"]
     names = [st.get("name") for st in steps]
     if GRASPED not in names:
@@ -90,11 +95,7 @@ def tree_walk_params() -> dict[str, Any]:
     """What the demonstration and D take from the task tree's enclosing walk: its shear limit
     (``force_limit_px``, required: they are walked under the limit the task runs with) and the
     plane it walks in (``plane_y``, default 0): the shirt reads other shear in another plane."""
-    import yaml
-
-    from .demo import resolve
-
-    params = walk_node(yaml.safe_load(resolve(TREE).read_text())).get("params", {})
+    params = walk_node(task_tree()).get("params", {})
     if "force_limit_px" not in params:
         raise VtbtError(f"{TREE}: the enclosing walk has no force_limit_px param")
     return {"force_limit_px": float(params["force_limit_px"]), "plane_y": float(params.get("plane_y", 0.0))}

@@ -2,15 +2,12 @@
 
 from __future__ import annotations
 
-import yaml
-
 from skills.force_tracking_enclose.bench import _table, tree_for, verdict_of, walk_node
-from skills.force_tracking_enclose.collect import TREE, walk_nodes
-from skills.force_tracking_enclose.demo import resolve
+from skills.force_tracking_enclose.collect import task_tree, walk_nodes
 
 
 def test_the_bench_tree_is_the_task_tree_with_the_method_and_the_search_height_changed():
-    doc = yaml.safe_load(resolve(TREE).read_text())
+    doc = task_tree()
     out = tree_for(doc, "fixed", -0.015)
     assert walk_node(out)["params"]["method"] == "fixed"
     walks = walk_nodes(out)  # the walk, and the walk again after the camera saw the collar miss
@@ -40,7 +37,7 @@ def test_table_counts_successes_and_averages_margins_per_method():
 def test_a_kept_run_is_reused_only_under_the_same_key(tmp_path):
     from skills.force_tracking_enclose.bench import cached_run, run_key
 
-    doc = yaml.safe_load(resolve(TREE).read_text())
+    doc = task_tree()
     setup = "robots/tshirt_hanging/setup.yaml"
     key = run_key(doc, setup, [], 3)
     assert key == run_key(doc, setup, [], 3)
@@ -61,7 +58,7 @@ def test_a_kept_run_is_reused_only_under_the_same_key(tmp_path):
 def test_the_timed_tracker_is_set_up_as_the_tree_sets_it():
     from skills.force_tracking_enclose.behaviour import tracker_options
 
-    params = walk_node(yaml.safe_load(resolve(TREE).read_text()))["params"]
+    params = walk_node(task_tree())["params"]
     opts = tracker_options(params)
     assert opts["horizon"] == params["horizon"] and opts["above_px"] == params["above_px"]
     assert tracker_options({})["above_px"] is None and tracker_options({})["forget"] == 1.0  # the paper's defaults

@@ -58,9 +58,8 @@ def tree_walking(tmp_path, monkeypatch, **params):
     import yaml
 
     from skills.force_tracking_enclose import collect
-    from skills.force_tracking_enclose.demo import resolve
 
-    doc = yaml.safe_load(resolve(collect.TREE).read_text())
+    doc = collect.task_tree()
     walk = collect.walk_node(doc)
     walk["params"].update(params)
     tree = tmp_path / "tree.yaml"
