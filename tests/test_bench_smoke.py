@@ -48,3 +48,23 @@ def test_force_tracking_benchmark_prints_its_figure():
     p = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, timeout=300)
     assert p.returncode == 0, p.stderr
     assert "per-step update (Eq. 3 + Eq. 4" in p.stdout and "median" in p.stdout
+
+
+def test_hanging_walks_bench_checks_its_variants_file(tmp_path, capsys):
+    """tests/bench/hanging_walks.py names the file and the variant it cannot use, before any sim."""
+    import importlib.util
+    from pathlib import Path
+
+    spec = importlib.util.spec_from_file_location("hanging_walks", Path(__file__).parent / "bench" / "hanging_walks.py")
+    walks = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(walks)
+    bad = tmp_path / "v.yaml"
+    for text, said in (("wider: {demo: p.yaml, plane_z: 0.1}\n", "variant 'wider': force_tracking_enclose has no param plane_z"),
+                       ("- fixed\n", "expected a mapping of variant name"),
+                       ("wider: 3\n", "variant 'wider': expected a mapping of walk params")):
+        bad.write_text(text)
+        assert walks.main(["--variants", str(bad), "--out", str(tmp_path / "out")]) == 2
+        err = capsys.readouterr().err
+        assert str(bad) in err and said in err, err
+        assert not (tmp_path / "out").exists()  # nothing written
+    assert walks.load_variants(None, {"method"}) == {"shipped": {}, "fixed": {"method": "fixed"}}

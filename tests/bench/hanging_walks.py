@@ -1,0 +1,245 @@
+"""Enclosing walks compared from the same grasp: the hanging tree up to its felt grasp, then one
+forked copy of that moment per walk variant, each walking and releasing as the tree does.
+
+    MUJOCO_GL=egl .venv/bin/python tests/bench/hanging_walks.py --seeds 0 5 --variants V.yaml
+
+Why: everything before the walk is chaotic (a 1.2 s longer approach flips an outcome), so two
+variants run as whole episodes differ in their grasps as much as in their walks. Forked from one
+grasp, they differ only in the walk. ``V.yaml`` maps a variant's name to what it changes in the
+tree's ``walk`` node's params, e.g.::
+
+    shipped: {}
+    fixed: {method: fixed}
+    wider: {method: fixed, demo: my_path.yaml, plane_y: 0.0}
+
+Each variant is walked, released, the fingers drawn out and the shirt left to settle (the tree's
+own ``release``, ``draw_fingers_out``, ``let_it_settle`` and ``hangs_on_both_arms``); the camera
+watch and the walk again are left out. Printed: per seed the grasp, per variant the verdict, the
+safety margin, the part of the free arm inside the shirt at the release and the peak shear.
+``--trace`` also keeps the cloth's vertices and the tool every second (``s<seed>_<variant>.npz``).
+A fork costs ~1.5 min of a core on the medium shirt, the grasp ~1.5 min once per seed.
+"""
+
+from __future__ import annotations
+
+import argparse
+import copy
+import json
+import os
+import sys
+import tempfile
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT))
+
+TAIL = ("release", "draw_fingers_out", "let_it_settle", "hangs_on_both_arms")
+
+
+def load_variants(path: str | None, walk_params: set[str]) -> dict[str, dict[str, Any]]:
+    import yaml
+
+    from vtbt.errors import VtbtError
+
+    if path is None:
+        return {"shipped": {}, "fixed": {"method": "fixed"}}
+    try:
+        doc = yaml.safe_load(Path(path).read_text())
+    except (OSError, yaml.YAMLError) as e:
+        raise VtbtError(f"{path}: cannot read the variants: {e}") from None
+    if not isinstance(doc, dict) or not doc:
+        raise VtbtError(f"{path}: expected a mapping of variant name -> walk params (e.g. 'fixed: {{method: fixed}}')")
+    for name, over in doc.items():
+        if over is None:
+            doc[name] = over = {}
+        if not isinstance(over, dict):
+            raise VtbtError(f"{path}: variant '{name}': expected a mapping of walk params, got {over!r}")
+        unknown = sorted(set(over) - walk_params)
+        if unknown:
+            raise VtbtError(f"{path}: variant '{name}': force_tracking_enclose has no param {', '.join(unknown)}")
+    return {str(k): v for k, v in doc.items()}
+
+
+class Station:
+    """The hanging tree's document and one backend, ticked by hand so that it can be forked."""
+
+    def __init__(self, robot: str, search_z: float | None = None):
+        import skills  # noqa: F401 - register the skills
+        from skills.force_tracking_enclose.collect import GRASPED, search_line_moved, task_tree
+        from vtbt.backends.mujoco.backend import MujocoBackend
+
+        self.doc = task_tree()
+        if search_z is not None:  # the search line (and the ready pose) at another height, as the bench moves it
+            self.doc["blackboard"] = search_line_moved(self.doc.get("blackboard", {}), lambda z: float(search_z))
+        self.steps = self.doc["root"]["sequence"]
+        names = [s.get("name") for s in self.steps]
+        self.grasp_steps = self.steps[: names.index(GRASPED) + 1]
+        self.tail = [self.steps[names.index(n)] for n in TAIL]
+        self.backend = MujocoBackend(robot=robot)
+        self.trace: list[tuple[float, np.ndarray, np.ndarray]] = []
+
+    def tree(self, children: list[dict[str, Any]]) -> Any:
+        import yaml
+
+        from vtbt.bt.loader import load_tree
+        from vtbt.bt.skill import _STORAGE
+
+        doc = {**copy.deepcopy(self.doc), "root": {"name": "bench", "sequence": copy.deepcopy(children)}}
+        with tempfile.TemporaryDirectory(prefix="vtbt-walks-") as d:
+            path = os.path.join(d, "tree.yaml")
+            Path(path).write_text(yaml.safe_dump(doc, sort_keys=False))
+            return load_tree(path, provided={k.lstrip("/") for k in _STORAGE})
+
+    def truth(self) -> Any:
+        from vtbt.robot.interfaces import SceneTruth
+
+        return self.backend.robot.part("truth", SceneTruth).read()
+
+    def tick(self, tree: Any, limit_s: float) -> tuple[str, list[str]]:
+        """Tick ``tree`` at the task's rate until it finishes or ``limit_s`` of robot time pass."""
+        import py_trees
+        from py_trees.common import Status
+
+        from vtbt.bt.skill import _STORAGE, RunContext
+
+        b = self.backend
+        for k, v in tree.initial.items():
+            _STORAGE.setdefault(k, v)
+        root = tree.build(RunContext(clock=b.clock, robot=b.robot, log=lambda e: None))
+        bt = py_trees.trees.BehaviourTree(root)
+        bt.setup(timeout=30.0, robot=b.robot, clock=b.clock)
+        period, t0 = 1.0 / float(self.doc.get("tick_hz", 50)), b.clock.now_s()
+        while True:
+            bt.tick()
+            if root.status in (Status.SUCCESS, Status.FAILURE) or b.clock.now_s() - t0 > limit_s:
+                break
+            if not self.trace or b.clock.now_s() - self.trace[-1][0] >= 1.0:
+                t = self.truth()
+                self.trace.append((b.clock.now_s(), t.vertices["shirt"].copy(), t.points["tcp"].copy()))
+            b.advance(period)
+        failed = [n.name for n in root.iterate() if n.status is Status.FAILURE and not n.children]
+        return root.status.name, failed
+
+
+def walk_variant(st: Station, seed: int, name: str, over: dict[str, Any], out: Path, trace: bool) -> dict[str, Any]:
+    from skills.force_tracking_enclose.collect import walk_node
+    from vtbt.bt.skill import _STORAGE
+    from vtbt.perception.enclosure import arm_enclosure
+
+    walk = copy.deepcopy(walk_node(st.doc))
+    walk["params"].update(over)
+    margin = {"skill": "collar_margin", "name": "margin",
+              "outputs": {"margin_m": "{margin_m}", "free_arm_inside": "{free_arm_inside}"}}
+    w0 = time.monotonic()
+    status, failed = st.tick(st.tree([{"name": "walk_and_measure", "parallel": [walk, margin], "success": "one"},
+                                      *st.tail]), 420.0)
+    t = st.truth()
+    hung = arm_enclosure(t.vertices["shirt"], t.labels["faces"], t.points["hanger"], t.points["left_tip"]).enclosed
+    if trace:
+        np.savez_compressed(out / f"s{seed}_{name}.npz", t=np.array([r[0] for r in st.trace]),
+                            V=np.array([r[1] for r in st.trace]), tcp=np.array([r[2] for r in st.trace]))
+    get = lambda k: None if _STORAGE.get(k) is None else float(_STORAGE[k])  # noqa: E731
+    return {"seed": seed, "variant": name, "status": status, "failed": failed, "left_arm_enclosed": bool(hung),
+            "margin_m": get("/margin_m"), "free_arm_inside": get("/free_arm_inside"),
+            "peak_force_px": get("/peak_force_px"), "wall_s": round(time.monotonic() - w0, 1)}
+
+
+def run_seed(robot: str, seed: int, variants: dict[str, dict[str, Any]], jobs: int, out: Path,
+             trace: bool, search_z: float | None = None) -> list[dict[str, Any]]:
+    from vtbt.bt.skill import _STORAGE
+
+    st = Station(robot, search_z)
+    st.backend.start(seed)
+    _STORAGE.clear()
+    status, failed = st.tick(st.tree(st.grasp_steps), 300.0)
+    grasp = {"seed": seed, "variant": "(grasp)", "status": status, "failed": failed,
+             "x_grasp": np.asarray(_STORAGE.get("/x_grasp", [np.nan] * 3), float).round(4).tolist()}
+    print(f"seed {seed}: grasp {status} at {grasp['x_grasp']}", flush=True)
+    if status != "SUCCESS":
+        return [grasp]
+    running: dict[int, Path] = {}
+    results = [grasp]
+
+    def reap() -> None:
+        pid, _ = os.wait()
+        f = running.pop(pid)
+        try:
+            results.append(json.loads(f.read_text()))
+        except (OSError, ValueError):
+            results.append({"seed": seed, "variant": f.stem.split("_", 1)[1], "status": "ERROR", "failed": ["(crashed)"]})
+        f.unlink(missing_ok=True)
+
+    for name, over in variants.items():
+        while len(running) >= jobs:
+            reap()
+        f = out / f".s{seed}_{name}.json"
+        pid = os.fork()
+        if pid == 0:  # the child walks from this very moment and exits
+            code = 0
+            try:
+                r = walk_variant(st, seed, name, over, out, trace)
+            except Exception as e:  # noqa: BLE001 - reported as the variant's result
+                r = {"seed": seed, "variant": name, "status": "ERROR", "failed": [f"{type(e).__name__}: {e}"]}
+                code = 1
+            f.write_text(json.dumps(r))
+            os._exit(code)
+        running[pid] = f
+    while running:
+        reap()
+    return results
+
+
+def table(results: list[dict[str, Any]]) -> str:
+    rows = [f"{'seed':>4}  {'variant':<16} {'hung':<5} {'margin':>8} {'inside':>7} {'peak px':>8}  failed"]
+    for r in results:
+        if r["variant"] == "(grasp)":
+            rows.append(f"{r['seed']:>4}  grasp {r['status']} at {r.get('x_grasp')}")
+            continue
+        fmt = lambda v, f: "-" if v is None else format(v, f)  # noqa: E731
+        rows.append(f"{r['seed']:>4}  {r['variant']:<16} {'yes' if r['status'] == 'SUCCESS' else 'no':<5} "
+                    f"{fmt(r.get('margin_m') and 100 * r['margin_m'], '+.1f'):>6}cm {fmt(r.get('free_arm_inside'), '.2f'):>7} "
+                    f"{fmt(r.get('peak_force_px'), '.1f'):>8}  {', '.join(r.get('failed', []))}")
+    return "\n".join(rows)
+
+
+def main(argv: list[str] | None = None) -> int:
+    from skills.force_tracking_enclose.behaviour import ForceTrackingEnclose
+    from skills.force_tracking_enclose.collect import STATION, write_atomic
+    from vtbt.errors import VtbtError
+
+    ap = argparse.ArgumentParser(prog="tests/bench/hanging_walks.py", description=__doc__.split("\n\n")[0])
+    ap.add_argument("--robot", default=STATION, help="the hanging station (default: the medium shirt)")
+    ap.add_argument("--seeds", type=int, nargs="+", default=[0])
+    ap.add_argument("--variants", help="YAML: variant name -> the walk's params it changes (default: the tree's "
+                                       "walk and the fixed-position one)")
+    ap.add_argument("--search-z", type=float, default=None, help="height of the grasp search line (m; default: the tree's)")
+    ap.add_argument("--jobs", type=int, default=2, help="walks simulated at once")
+    ap.add_argument("--out", default="bench/hanging_walks", help="results.json (and --trace files) go here")
+    ap.add_argument("--trace", action="store_true", help="keep the cloth and tool every second of each walk")
+    ns = ap.parse_args(argv)
+    try:
+        variants = load_variants(ns.variants, set(ForceTrackingEnclose.params))
+    except VtbtError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    os.environ.setdefault("MUJOCO_GL", "egl")
+    os.environ["LP_NUM_THREADS"] = "0"  # llvmpipe's render threads do not survive fork(): render in the caller's
+    out = Path(ns.out)
+    out.mkdir(parents=True, exist_ok=True)
+    results: list[dict[str, Any]] = []
+    for seed in ns.seeds:
+        results += run_seed(ns.robot, seed, variants, max(1, ns.jobs), out, ns.trace, ns.search_z)
+    print(table(results))
+    write_atomic(out / "results.json", lambda tmp: Path(tmp).write_text(json.dumps(
+        {"command": "tests/bench/hanging_walks.py " + " ".join(argv if argv is not None else sys.argv[1:]),
+         "variants": variants, "results": results}, indent=1)))
+    print(f"results: {out / 'results.json'}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
