@@ -67,19 +67,20 @@ def load_variants(path: str | None, walk_params: set[str]) -> dict[str, dict[str
 class Station:
     """The hanging tree's document and one backend, ticked by hand so that it can be forked."""
 
-    def __init__(self, robot: str, search_z: float | None = None):
+    def __init__(self, robot: str, search_z: float | None = None, trace: bool = False):
         import skills  # noqa: F401 - register the skills
-        from skills.force_tracking_enclose.collect import GRASPED, search_line_moved, task_tree
+        from skills.force_tracking_enclose.collect import _grasp_part, task_tree
         from vtbt.backends.mujoco.backend import MujocoBackend
 
-        self.doc = task_tree()
-        if search_z is not None:  # the search line (and the ready pose) at another height, as the bench moves it
-            self.doc["blackboard"] = search_line_moved(self.doc.get("blackboard", {}), lambda z: float(search_z))
-        self.steps = self.doc["root"]["sequence"]
-        names = [s.get("name") for s in self.steps]
-        self.grasp_steps = self.steps[: names.index(GRASPED) + 1]
-        self.tail = [self.steps[names.index(n)] for n in TAIL]
+        # the tree's own first steps up to the felt grasp (and its blackboard, search line moved), as
+        # the demonstration and D take them
+        bb, self.grasp_steps, _ = _grasp_part(search_z)
+        self.doc = {**task_tree(), "blackboard": bb}
+        steps = self.doc["root"]["sequence"]
+        names = [s.get("name") for s in steps]
+        self.tail = [steps[names.index(n)] for n in TAIL]
         self.backend = MujocoBackend(robot=robot)
+        self.tracing = trace
         self.trace: list[tuple[float, np.ndarray, np.ndarray]] = []
 
     def tree(self, children: list[dict[str, Any]]) -> Any:
@@ -117,7 +118,7 @@ class Station:
             bt.tick()
             if root.status in (Status.SUCCESS, Status.FAILURE) or b.clock.now_s() - t0 > limit_s:
                 break
-            if not self.trace or b.clock.now_s() - self.trace[-1][0] >= 1.0:
+            if self.tracing and (not self.trace or b.clock.now_s() - self.trace[-1][0] >= 1.0):
                 t = self.truth()
                 self.trace.append((b.clock.now_s(), t.vertices["shirt"].copy(), t.points["tcp"].copy()))
             b.advance(period)
@@ -152,7 +153,7 @@ def run_seed(robot: str, seed: int, variants: dict[str, dict[str, Any]], jobs: i
              trace: bool, search_z: float | None = None) -> list[dict[str, Any]]:
     from vtbt.bt.skill import _STORAGE
 
-    st = Station(robot, search_z)
+    st = Station(robot, search_z, trace)
     st.backend.start(seed)
     _STORAGE.clear()
     status, failed = st.tick(st.tree(st.grasp_steps), 300.0)
@@ -199,9 +200,9 @@ def table(results: list[dict[str, Any]]) -> str:
         if r["variant"] == "(grasp)":
             rows.append(f"{r['seed']:>4}  grasp {r['status']} at {r.get('x_grasp')}")
             continue
-        fmt = lambda v, f: "-" if v is None else format(v, f)  # noqa: E731
+        fmt = lambda v, f, scale=1.0: "-" if v is None else format(scale * v, f)  # noqa: E731
         rows.append(f"{r['seed']:>4}  {r['variant']:<16} {'yes' if r['status'] == 'SUCCESS' else 'no':<5} "
-                    f"{fmt(r.get('margin_m') and 100 * r['margin_m'], '+.1f'):>6}cm {fmt(r.get('free_arm_inside'), '.2f'):>7} "
+                    f"{fmt(r.get('margin_m'), '+.1f', 100.0):>6}cm {fmt(r.get('free_arm_inside'), '.2f'):>7} "
                     f"{fmt(r.get('peak_force_px'), '.1f'):>8}  {', '.join(r.get('failed', []))}")
     return "\n".join(rows)
 
