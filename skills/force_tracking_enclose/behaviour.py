@@ -77,6 +77,9 @@ class ForceTrackingEnclose(StepwiseSkill):
         "offset_m": Param("vec2", [0.0, 0.0], "walk the trajectory shifted by this (dx, dz; m): fixed walks it so (dataset "
                           "D is collected along shifted copies of the demonstration); tracking starts Eq. 4's shift w "
                           "from it (a second walk that must stretch the collar further than the first)"),
+        "reach": Param("float", 1.0, "the demonstration's path stretched by this along x about the grasp (its shear "
+                       "profile kept per waypoint): a walk again that must draw the collar further out than the "
+                       "first, where the collar's end lagged the pinch too far to pass the free tip", range=(0.5, 2.0)),
         "affine": Param("bool", False, "Eq. 4 with a full affine M instead of M = I"),
         "min_force_px": Param("float", 0.2, "tracking: Eq. 3 starts once 6 readings exceed this (the paper: 0.2)",
                               range=(0.0, None)),
@@ -131,6 +134,7 @@ class ForceTrackingEnclose(StepwiseSkill):
     def setup(self, **kwargs: Any) -> None:
         self._parts()
         self.X_d, self.F_d = load_demo(self.p["demo"])
+        self.X_d = self.X_d * np.array([self.p["reach"], 1.0])
         self.field = None
         if self.p["method"] == "tracking":
             if not self.p["field"]:

@@ -17,6 +17,13 @@ own ``release``, ``draw_fingers_out``, ``let_it_settle`` and ``hangs_on_both_arm
 watch and the walk again are left out. Printed: per seed the grasp, per variant the verdict, the
 safety margin, the part of the free arm inside the shirt at the release and the peak shear.
 ``--trace`` also keeps the cloth's vertices and the tool every second (``s<seed>_<variant>.npz``).
+
+``--rest`` runs the whole rest of the tree instead (camera watch, lowering back and walking again
+included), and a variant maps skill node names to the params it changes in them, e.g.::
+
+    shipped: {}
+    reach_again: {walk_2: {reach: 1.15, offset_m: [0.0, 0.0], plane_y: 0.0}}
+
 A fork costs ~1.5 min of a core on the medium shirt, the grasp ~1.5 min once per seed.
 """
 
@@ -40,13 +47,18 @@ sys.path.insert(0, str(ROOT))
 TAIL = ("release", "draw_fingers_out", "let_it_settle", "hangs_on_both_arms")
 
 
-def load_variants(path: str | None, walk_params: set[str]) -> dict[str, dict[str, Any]]:
+def load_variants(path: str | None, walk_params: set[str], rest: bool = False) -> dict[str, dict[str, Any]]:
+    """Each variant's changes: walk params, or with ``rest`` skill node name -> its params."""
     import yaml
 
+    from skills.force_tracking_enclose.collect import _find, task_tree
+    from vtbt.bt.registry import get_skill
     from vtbt.errors import VtbtError
 
+    import skills  # noqa: F401 - register the skills (their params are checked)
+
     if path is None:
-        return {"shipped": {}, "fixed": {"method": "fixed"}}
+        return {"shipped": {}, "fixed": {"walk": {"method": "fixed"}} if rest else {"method": "fixed"}}
     try:
         doc = yaml.safe_load(Path(path).read_text())
     except (OSError, yaml.YAMLError) as e:
@@ -57,17 +69,76 @@ def load_variants(path: str | None, walk_params: set[str]) -> dict[str, dict[str
         if over is None:
             doc[name] = over = {}
         if not isinstance(over, dict):
-            raise VtbtError(f"{path}: variant '{name}': expected a mapping of walk params, got {over!r}")
+            raise VtbtError(f"{path}: variant '{name}': expected a mapping of {'nodes' if rest else 'walk params'}, "
+                            f"got {over!r}")
+        if rest:
+            for node_name, params in over.items():
+                node = _find(task_tree()["root"], str(node_name))
+                if node is None:
+                    raise VtbtError(f"{path}: variant '{name}': the tree has no skill node named '{node_name}'")
+                if not isinstance(params, dict):
+                    raise VtbtError(f"{path}: variant '{name}', node '{node_name}': expected a mapping of params")
+                unknown = sorted(set(params) - set(get_skill(node["skill"]).params))
+                if unknown:
+                    raise VtbtError(f"{path}: variant '{name}', node '{node_name}': {node['skill']} has no param "
+                                    f"{', '.join(unknown)}")
+            continue
         unknown = sorted(set(over) - walk_params)
         if unknown:
             raise VtbtError(f"{path}: variant '{name}': force_tracking_enclose has no param {', '.join(unknown)}")
     return {str(k): v for k, v in doc.items()}
 
 
+def _named(node: Any, name: str) -> dict | None:
+    """The skill node called ``name``, or the one skill a decorator called ``name`` wraps."""
+    if isinstance(node, list):
+        return next((hit for c in node if (hit := _named(c, name)) is not None), None)
+    if not isinstance(node, dict):
+        return None
+    if node.get("name") == name:
+        while "skill" not in node:
+            kids = [v for v in node.values() if isinstance(v, dict)]
+            if len(kids) != 1:
+                return None
+            node = kids[0]
+        return node
+    return next((hit for c in node.values() if (hit := _named(c, name)) is not None), None)
+
+
+def grasp_changes(items: list[str]) -> dict[str, dict[str, Any]]:
+    """``NODE.PARAM=VALUE`` items -> node name -> params, each checked against the tree's steps up
+    to the grasp and the node's skill."""
+    import yaml
+
+    import skills  # noqa: F401 - register the skills (their params are checked)
+    from skills.force_tracking_enclose.collect import _grasp_part
+    from vtbt.bt.registry import get_skill
+    from vtbt.errors import VtbtError
+
+    steps = _grasp_part(None)[1]
+    out: dict[str, dict[str, Any]] = {}
+    for item in items:
+        key, eq, text = item.partition("=")
+        node_name, dot, param = key.partition(".")
+        if not (eq and dot and node_name and param):
+            raise VtbtError(f"--grasp-param {item!r}: expected NODE.PARAM=VALUE")
+        node = _named(steps, node_name)
+        if node is None:
+            raise VtbtError(f"--grasp-param {item!r}: no skill node named '{node_name}' before the grasp")
+        if param not in get_skill(node["skill"]).params:
+            raise VtbtError(f"--grasp-param {item!r}: {node['skill']} has no param {param}")
+        try:
+            out.setdefault(node_name, {})[param] = yaml.safe_load(text)
+        except yaml.YAMLError as e:
+            raise VtbtError(f"--grasp-param {item!r}: the value is not YAML: {e}") from None
+    return out
+
+
 class Station:
     """The hanging tree's document and one backend, ticked by hand so that it can be forked."""
 
-    def __init__(self, robot: str, search_z: float | None = None, trace: bool = False):
+    def __init__(self, robot: str, search_z: float | None = None, trace: bool = False,
+                 grasp_params: dict[str, dict[str, Any]] | None = None):
         import skills  # noqa: F401 - register the skills
         from skills.force_tracking_enclose.collect import _grasp_part, task_tree
         from vtbt.backends.mujoco.backend import MujocoBackend
@@ -75,10 +146,14 @@ class Station:
         # the tree's own first steps up to the felt grasp (and its blackboard, search line moved), as
         # the demonstration and D take them
         bb, self.grasp_steps, _ = _grasp_part(search_z)
+        for node_name, params in (grasp_params or {}).items():  # checked by grasp_changes()
+            node = _named(self.grasp_steps, node_name)
+            node["params"] = {**node.get("params", {}), **params}
         self.doc = {**task_tree(), "blackboard": bb}
         steps = self.doc["root"]["sequence"]
         names = [s.get("name") for s in steps]
         self.tail = [steps[names.index(n)] for n in TAIL]
+        self.rest = steps[names.index(self.grasp_steps[-1]["name"]) + 1:]  # all the tree does after the grasp
         self.backend = MujocoBackend(robot=robot)
         self.tracing = trace
         self.trace: list[tuple[float, np.ndarray, np.ndarray]] = []
@@ -122,22 +197,38 @@ class Station:
                 t = self.truth()
                 self.trace.append((b.clock.now_s(), t.vertices["shirt"].copy(), t.points["tcp"].copy()))
             b.advance(period)
-        failed = [n.name for n in root.iterate() if n.status is Status.FAILURE and not n.children]
+        failed = [n.name for n in root.iterate()  # where each failure began (a decorator's own, too)
+                  if n.status is Status.FAILURE and not any(c.status is Status.FAILURE for c in n.children)]
         return root.status.name, failed
 
 
-def walk_variant(st: Station, seed: int, name: str, over: dict[str, Any], out: Path, trace: bool) -> dict[str, Any]:
+def rest_with(st: Station, over: dict[str, dict[str, Any]]) -> list[dict[str, Any]]:
+    """The tree's steps after the grasp, the named skill nodes' params changed."""
+    from skills.force_tracking_enclose.collect import _find
+
+    rest = copy.deepcopy(st.rest)
+    for node_name, params in over.items():
+        node = _find(rest, node_name)
+        node["params"] = {**node.get("params", {}), **params}
+    return rest
+
+
+def walk_variant(st: Station, seed: int, name: str, over: dict[str, Any], out: Path, trace: bool,
+                 rest: bool = False) -> dict[str, Any]:
     from skills.force_tracking_enclose.collect import walk_node
     from vtbt.bt.skill import _STORAGE
     from vtbt.perception.enclosure import arm_enclosure
 
-    walk = copy.deepcopy(walk_node(st.doc))
-    walk["params"].update(over)
-    margin = {"skill": "collar_margin", "name": "margin",
-              "outputs": {"margin_m": "{margin_m}", "free_arm_inside": "{free_arm_inside}"}}
     w0 = time.monotonic()
-    status, failed = st.tick(st.tree([{"name": "walk_and_measure", "parallel": [walk, margin], "success": "one"},
-                                      *st.tail]), 420.0)
+    if rest:
+        status, failed = st.tick(st.tree(rest_with(st, over)), 900.0)
+    else:
+        walk = copy.deepcopy(walk_node(st.doc))
+        walk["params"].update(over)
+        margin = {"skill": "collar_margin", "name": "margin",
+                  "outputs": {"margin_m": "{margin_m}", "free_arm_inside": "{free_arm_inside}"}}
+        status, failed = st.tick(st.tree([{"name": "walk_and_measure", "parallel": [walk, margin], "success": "one"},
+                                          *st.tail]), 420.0)
     t = st.truth()
     hung = arm_enclosure(t.vertices["shirt"], t.labels["faces"], t.points["hanger"], t.points["left_tip"]).enclosed
     if trace:
@@ -146,14 +237,16 @@ def walk_variant(st: Station, seed: int, name: str, over: dict[str, Any], out: P
     get = lambda k: None if _STORAGE.get(k) is None else float(_STORAGE[k])  # noqa: E731
     return {"seed": seed, "variant": name, "status": status, "failed": failed, "left_arm_enclosed": bool(hung),
             "margin_m": get("/margin_m"), "free_arm_inside": get("/free_arm_inside"),
-            "peak_force_px": get("/peak_force_px"), "wall_s": round(time.monotonic() - w0, 1)}
+            "peak_force_px": get("/peak_force_px"), "seen_at_the_top": get("/seen_at_the_top"),
+            "walked_again": _STORAGE.get("/trajectory_2") is not None, "wall_s": round(time.monotonic() - w0, 1)}
 
 
 def run_seed(robot: str, seed: int, variants: dict[str, dict[str, Any]], jobs: int, out: Path,
-             trace: bool, search_z: float | None = None) -> list[dict[str, Any]]:
+             trace: bool, search_z: float | None = None, rest: bool = False,
+             grasp_params: dict[str, dict[str, Any]] | None = None) -> list[dict[str, Any]]:
     from vtbt.bt.skill import _STORAGE
 
-    st = Station(robot, search_z, trace)
+    st = Station(robot, search_z, trace, grasp_params)
     st.backend.start(seed)
     _STORAGE.clear()
     status, failed = st.tick(st.tree(st.grasp_steps), 300.0)
@@ -173,6 +266,7 @@ def run_seed(robot: str, seed: int, variants: dict[str, dict[str, Any]], jobs: i
         except (OSError, ValueError):
             results.append({"seed": seed, "variant": f.stem.split("_", 1)[1], "status": "ERROR", "failed": ["(crashed)"]})
         f.unlink(missing_ok=True)
+        print(table([results[-1]], header=False), flush=True)
 
     for name, over in variants.items():
         while len(running) >= jobs:
@@ -182,7 +276,7 @@ def run_seed(robot: str, seed: int, variants: dict[str, dict[str, Any]], jobs: i
         if pid == 0:  # the child walks from this very moment and exits
             code = 0
             try:
-                r = walk_variant(st, seed, name, over, out, trace)
+                r = walk_variant(st, seed, name, over, out, trace, rest)
             except Exception as e:  # noqa: BLE001 - reported as the variant's result
                 r = {"seed": seed, "variant": name, "status": "ERROR", "failed": [f"{type(e).__name__}: {e}"]}
                 code = 1
@@ -194,8 +288,8 @@ def run_seed(robot: str, seed: int, variants: dict[str, dict[str, Any]], jobs: i
     return results
 
 
-def table(results: list[dict[str, Any]]) -> str:
-    rows = [f"{'seed':>4}  {'variant':<16} {'hung':<5} {'margin':>8} {'inside':>7} {'peak px':>8}  failed"]
+def table(results: list[dict[str, Any]], header: bool = True) -> str:
+    rows = [f"{'seed':>4}  {'variant':<16} {'hung':<5} {'margin':>8} {'inside':>7} {'peak px':>8}  failed"][:int(header)]
     for r in results:
         if r["variant"] == "(grasp)":
             rows.append(f"{r['seed']:>4}  grasp {r['status']} at {r.get('x_grasp')}")
@@ -203,7 +297,8 @@ def table(results: list[dict[str, Any]]) -> str:
         fmt = lambda v, f, scale=1.0: "-" if v is None else format(scale * v, f)  # noqa: E731
         rows.append(f"{r['seed']:>4}  {r['variant']:<16} {'yes' if r['status'] == 'SUCCESS' else 'no':<5} "
                     f"{fmt(r.get('margin_m'), '+.1f', 100.0):>6}cm {fmt(r.get('free_arm_inside'), '.2f'):>7} "
-                    f"{fmt(r.get('peak_force_px'), '.1f'):>8}  {', '.join(r.get('failed', []))}")
+                    f"{fmt(r.get('peak_force_px'), '.1f'):>8}  "
+                    f"{'(walked again) ' if r.get('walked_again') else ''}{', '.join(r.get('failed', []))}")
     return "\n".join(rows)
 
 
@@ -221,9 +316,15 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--jobs", type=int, default=2, help="walks simulated at once")
     ap.add_argument("--out", default="bench/hanging_walks", help="results.json (and --trace files) go here")
     ap.add_argument("--trace", action="store_true", help="keep the cloth and tool every second of each walk")
+    ap.add_argument("--grasp-param", action="append", default=[], metavar="NODE.PARAM=VALUE",
+                    help="change a param of a skill node before the grasp (YAML value; repeatable), "
+                         "e.g. search.grasp_offset_m=0.005")
+    ap.add_argument("--rest", action="store_true", help="run all the tree does after the grasp (camera watch, walk "
+                                                        "again); variants: skill node name -> params")
     ns = ap.parse_args(argv)
     try:
-        variants = load_variants(ns.variants, set(ForceTrackingEnclose.params))
+        variants = load_variants(ns.variants, set(ForceTrackingEnclose.params), ns.rest)
+        grasp = grasp_changes(ns.grasp_param)
     except VtbtError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
@@ -233,7 +334,7 @@ def main(argv: list[str] | None = None) -> int:
     out.mkdir(parents=True, exist_ok=True)
     results: list[dict[str, Any]] = []
     for seed in ns.seeds:
-        results += run_seed(ns.robot, seed, variants, max(1, ns.jobs), out, ns.trace, ns.search_z)
+        results += run_seed(ns.robot, seed, variants, max(1, ns.jobs), out, ns.trace, ns.search_z, ns.rest, grasp)
     print(table(results))
     write_atomic(out / "results.json", lambda tmp: Path(tmp).write_text(json.dumps(
         {"command": "tests/bench/hanging_walks.py " + " ".join(argv if argv is not None else sys.argv[1:]),

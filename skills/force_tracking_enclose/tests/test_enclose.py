@@ -87,17 +87,20 @@ def test_fixed_walks_the_demonstration_and_feels_the_stretch(tmp_path, vtbt_harn
     assert mag[-1] > mag[0] + 2.0 and np.corrcoef(np.arange(len(mag)), mag)[0, 1] > 0.9  # stretch is felt
 
 
-def test_fixed_with_an_offset_walks_the_shifted_path(tmp_path, vtbt_harness):
-    """How dataset D is collected: the demonstration's path, shifted as the tracker would shift it."""
+@pytest.mark.parametrize("offset, reach", [([0.01, -0.01], 1.0), ([0.0, 0.0], 1.4)])
+def test_fixed_with_an_offset_or_reach_walks_the_moved_path(offset, reach, tmp_path, vtbt_harness):
+    """How dataset D is collected (the demonstration's path shifted as the tracker would shift it),
+    and a walk again that draws the shirt further out (the path stretched along x from the grasp)."""
     (tmp_path / "path.yaml").write_text(PATH)
-    res = vtbt_harness.run_tree(grasp_then(enclose("fixed", str(tmp_path / "path.yaml"), offset_m=[0.01, -0.01])),
+    res = vtbt_harness.run_tree(grasp_then(enclose("fixed", str(tmp_path / "path.yaml"), offset_m=offset,
+                                                   reach=reach)),
                                 robot=strip_setup(tmp_path / "s", 2e5), max_time_s=60)
     assert res.status == "SUCCESS", res.reason
     from skills.force_tracking_enclose.demo import load_demo
 
     X_d, _ = load_demo(str(tmp_path / "path.yaml"))
     traj = np.array(res.outputs["trajectory"])
-    assert np.abs(traj - (np.array(GRASP)[[0, 2]] + X_d + [0.01, -0.01])).max() < 0.003
+    assert np.abs(traj - (np.array(GRASP)[[0, 2]] + X_d * [reach, 1.0] + offset)).max() < 0.003
 
 
 def test_force_limit_stops_the_arm_and_fails(tmp_path, vtbt_harness):
