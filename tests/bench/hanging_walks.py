@@ -51,11 +51,10 @@ def load_variants(path: str | None, walk_params: set[str], rest: bool = False) -
     """Each variant's changes: walk params, or with ``rest`` skill node name -> its params."""
     import yaml
 
-    from skills.force_tracking_enclose.collect import _find, task_tree
+    import skills  # noqa: F401 - register the skills (their params are checked)
+    from skills.force_tracking_enclose.collect import task_tree
     from vtbt.bt.registry import get_skill
     from vtbt.errors import VtbtError
-
-    import skills  # noqa: F401 - register the skills (their params are checked)
 
     if path is None:
         return {"shipped": {}, "fixed": {"walk": {"method": "fixed"}} if rest else {"method": "fixed"}}
@@ -73,7 +72,7 @@ def load_variants(path: str | None, walk_params: set[str], rest: bool = False) -
                             f"got {over!r}")
         if rest:
             for node_name, params in over.items():
-                node = _find(task_tree()["root"], str(node_name))
+                node = _named(task_tree()["root"], str(node_name))
                 if node is None:
                     raise VtbtError(f"{path}: variant '{name}': the tree has no skill node named '{node_name}'")
                 if not isinstance(params, dict):
@@ -203,12 +202,10 @@ class Station:
 
 
 def rest_with(st: Station, over: dict[str, dict[str, Any]]) -> list[dict[str, Any]]:
-    """The tree's steps after the grasp, the named skill nodes' params changed."""
-    from skills.force_tracking_enclose.collect import _find
-
+    """The tree's steps after the grasp, the named skill nodes' params changed (checked by load_variants)."""
     rest = copy.deepcopy(st.rest)
     for node_name, params in over.items():
-        node = _find(rest, node_name)
+        node = _named(rest, node_name)
         node["params"] = {**node.get("params", {}), **params}
     return rest
 
@@ -289,7 +286,9 @@ def run_seed(robot: str, seed: int, variants: dict[str, dict[str, Any]], jobs: i
 
 
 def table(results: list[dict[str, Any]], header: bool = True) -> str:
-    rows = [f"{'seed':>4}  {'variant':<16} {'hung':<5} {'margin':>8} {'inside':>7} {'peak px':>8}  failed"][:int(header)]
+    rows = []
+    if header:
+        rows.append(f"{'seed':>4}  {'variant':<16} {'hung':<5} {'margin':>8} {'inside':>7} {'peak px':>8}  failed")
     for r in results:
         if r["variant"] == "(grasp)":
             rows.append(f"{r['seed']:>4}  grasp {r['status']} at {r.get('x_grasp')}")
