@@ -7,7 +7,7 @@ description: >
   tracking the demonstration's shear (Algorithm 2; the force limit stops it and releases the shirt
   safely) while the front camera watches the free arm: still bare at the top of the lift, the
   collar missed the tip, so lower the shirt back along the path and walk once more, reaching
-  2.5 cm further. Release, draw
+  15 % further out from the grasp, 0.75 cm nearer the hanger plane. Release, draw
   the fingers out, report what the camera sees, and check from the scene that the shirt hangs on
   both hanger arms.
 robot: tshirt_hanging
@@ -114,7 +114,7 @@ root:
               name: the_collar_missed_the_tip
             - skill: retrace_path
               name: lower_it_back
-              params: {plane_y: 0.015, rpy_deg: [0.0, 90.0, 0.0]}
+              params: {plane_y: 0.0075, rpy_deg: [0.0, 90.0, 0.0]}
               inputs: {trajectory: "{trajectory}"}
             - skill: cloth_held          # measured on seed 3: the shirt can slip out on the way (the second walk then pulls nothing)
               name: still_held
@@ -125,13 +125,13 @@ root:
                 parallel:
                   - skill: force_tracking_enclose
                     name: walk_2
-                    params:                  # the first walk's, starting 2.5 cm further out: the same path brought the
-                      method: tracking       # collar back to the same miss (seeds 0, 2, 5); this one hangs seed 2
-                      offset_m: [-0.025, 0.0]  # (0 and 5 still miss: the collar reaches the tip as a closed slit)
-                      demo: skills/force_tracking_enclose/data/demo_medium.npz
-                      field: skills/force_tracking_enclose/data/field_medium.pt
-                      rpy_deg: [0.0, 90.0, 0.0]
-                      plane_y: 0.015
+                    params:                  # the first walk's, reaching 15 % further out from the grasp (the collar's
+                      method: tracking       # end lags the pinch 5-8 cm: the same path brought it back to the same miss)
+                      reach: 1.15            # and 0.75 cm nearer the hanger plane, where the lowered shirt's layers part
+                      demo: skills/force_tracking_enclose/data/demo_medium.npz   # round the tip (measured from one
+                      field: skills/force_tracking_enclose/data/field_medium.pt  # grasp on seed 0: so it hangs; at
+                      rpy_deg: [0.0, 90.0, 0.0]                                  # 0.015 or 0 it ends beside the arm)
+                      plane_y: 0.0075
                       force_limit_px: 14.0
                       min_force_px: 1.5
                       fit_informative_only: true

@@ -13,7 +13,8 @@ def test_the_bench_tree_is_the_task_tree_with_the_method_and_the_search_height_c
     walks = walk_nodes(out)  # the walk, and the walk again after the camera saw the collar miss
     assert [w["name"] for w in walks] == ["walk", "walk_2"] and all(w["params"]["method"] == "fixed" for w in walks)
     first, second = (dict(w["params"]) for w in walk_nodes(doc))
-    assert second.pop("offset_m")[0] < 0 and "offset_m" not in first  # the walk again reaches further out ...
+    assert second.pop("reach") > 1 and "reach" not in first  # the walk again reaches further out ...
+    assert second.pop("plane_y") < first.pop("plane_y")  # ... nearer the hanger plane ...
     assert second == first  # ... and is otherwise the first walk: the tree spells its params out twice
     assert walks[1]["outputs"]["forces"] != walks[0]["outputs"]["forces"]  # both profiles are kept
     assert [w["params"]["method"] for w in walk_nodes(doc)] == ["tracking", "tracking"]  # the shipped tree is untouched
