@@ -130,8 +130,8 @@ root:
                       reach: 1.15            # and 0.75 cm nearer the hanger plane, where the lowered shirt's layers part
                       demo: skills/force_tracking_enclose/data/demo_medium.npz   # round the tip (measured from one
                       field: skills/force_tracking_enclose/data/field_medium.pt  # grasp on seed 0: so it hangs; at
-                      rpy_deg: [0.0, 90.0, 0.0]                                  # 0.015 or 0 it ends beside the arm)
-                      plane_y: 0.0075
+                      rpy_deg: [0.0, 90.0, 0.0]                                  # 0.015 or 0 the arm ends outside it;
+                      plane_y: 0.0075                          # seed 2, which the old 2.5 cm offset hung, then misses)
                       force_limit_px: 14.0
                       min_force_px: 1.5
                       fit_informative_only: true
