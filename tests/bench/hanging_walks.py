@@ -64,6 +64,7 @@ def load_variants(path: str | None, walk_params: set[str], rest: bool = False) -
         raise VtbtError(f"{path}: cannot read the variants: {e}") from None
     if not isinstance(doc, dict) or not doc:
         raise VtbtError(f"{path}: expected a mapping of variant name -> walk params (e.g. 'fixed: {{method: fixed}}')")
+    tree_root = task_tree()["root"] if rest else None  # read once: every variant's nodes are looked up in it
     for name, over in doc.items():
         if over is None:
             doc[name] = over = {}
@@ -72,7 +73,7 @@ def load_variants(path: str | None, walk_params: set[str], rest: bool = False) -
                             f"got {over!r}")
         if rest:
             for node_name, params in over.items():
-                node = _named(task_tree()["root"], str(node_name))
+                node = _named(tree_root, str(node_name))
                 if node is None:
                     raise VtbtError(f"{path}: variant '{name}': the tree has no skill node named '{node_name}'")
                 if not isinstance(params, dict):
