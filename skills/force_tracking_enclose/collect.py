@@ -57,25 +57,26 @@ def _grasp_part(search_z: float | None) -> tuple[dict[str, Any], list[dict[str, 
     return bb, steps[: names.index(GRASPED) + 1], tick
 
 
-def _find(node: Any, name: str) -> dict | None:
-    if isinstance(node, dict):
-        if node.get("name") == name and "skill" in node:
-            return node
-        children = node.values()
-    elif isinstance(node, list):
-        children = node
-    else:
+def skill_node(node: Any, name: str) -> dict | None:
+    """The skill node called ``name`` in a tree document, or the one skill a decorator called
+    ``name`` wraps (``search`` is a timeout around the search skill)."""
+    if isinstance(node, list):
+        return next((hit for c in node if (hit := skill_node(c, name)) is not None), None)
+    if not isinstance(node, dict):
         return None
-    for c in children:
-        hit = _find(c, name)
-        if hit is not None:
-            return hit
-    return None
+    if node.get("name") == name:
+        while "skill" not in node:
+            kids = [v for v in node.values() if isinstance(v, dict)]
+            if len(kids) != 1:
+                return None
+            node = kids[0]
+        return node
+    return next((hit for c in node.values() if (hit := skill_node(c, name)) is not None), None)
 
 
 def walk_node(doc: dict) -> dict:
     """The tree's enclosing motion: the skill node named ``walk``."""
-    walk = _find(doc["root"], "walk")
+    walk = skill_node(doc["root"], "walk")
     if walk is None:
         raise VtbtError(f"{TREE}: no skill node named 'walk' (the enclosing motion)")
     return walk

@@ -52,7 +52,7 @@ def load_variants(path: str | None, walk_params: set[str], rest: bool = False) -
     import yaml
 
     import skills  # noqa: F401 - register the skills (their params are checked)
-    from skills.force_tracking_enclose.collect import task_tree
+    from skills.force_tracking_enclose.collect import skill_node, task_tree
     from vtbt.bt.registry import get_skill
     from vtbt.errors import VtbtError
 
@@ -73,7 +73,7 @@ def load_variants(path: str | None, walk_params: set[str], rest: bool = False) -
                             f"got {over!r}")
         if rest:
             for node_name, params in over.items():
-                node = _named(tree_root, str(node_name))
+                node = skill_node(tree_root, str(node_name))
                 if node is None:
                     raise VtbtError(f"{path}: variant '{name}': the tree has no skill node named '{node_name}'")
                 if not isinstance(params, dict):
@@ -89,29 +89,13 @@ def load_variants(path: str | None, walk_params: set[str], rest: bool = False) -
     return {str(k): v for k, v in doc.items()}
 
 
-def _named(node: Any, name: str) -> dict | None:
-    """The skill node called ``name``, or the one skill a decorator called ``name`` wraps."""
-    if isinstance(node, list):
-        return next((hit for c in node if (hit := _named(c, name)) is not None), None)
-    if not isinstance(node, dict):
-        return None
-    if node.get("name") == name:
-        while "skill" not in node:
-            kids = [v for v in node.values() if isinstance(v, dict)]
-            if len(kids) != 1:
-                return None
-            node = kids[0]
-        return node
-    return next((hit for c in node.values() if (hit := _named(c, name)) is not None), None)
-
-
 def grasp_changes(items: list[str]) -> dict[str, dict[str, Any]]:
     """``NODE.PARAM=VALUE`` items -> node name -> params, each checked against the tree's steps up
     to the grasp and the node's skill."""
     import yaml
 
     import skills  # noqa: F401 - register the skills (their params are checked)
-    from skills.force_tracking_enclose.collect import _grasp_part
+    from skills.force_tracking_enclose.collect import _grasp_part, skill_node
     from vtbt.bt.registry import get_skill
     from vtbt.errors import VtbtError
 
@@ -122,7 +106,7 @@ def grasp_changes(items: list[str]) -> dict[str, dict[str, Any]]:
         node_name, dot, param = key.partition(".")
         if not (eq and dot and node_name and param):
             raise VtbtError(f"--grasp-param {item!r}: expected NODE.PARAM=VALUE")
-        node = _named(steps, node_name)
+        node = skill_node(steps, node_name)
         if node is None:
             raise VtbtError(f"--grasp-param {item!r}: no skill node named '{node_name}' before the grasp")
         if param not in get_skill(node["skill"]).params:
@@ -140,14 +124,14 @@ class Station:
     def __init__(self, robot: str, search_z: float | None = None, trace: bool = False,
                  grasp_params: dict[str, dict[str, Any]] | None = None):
         import skills  # noqa: F401 - register the skills
-        from skills.force_tracking_enclose.collect import _grasp_part, task_tree
+        from skills.force_tracking_enclose.collect import _grasp_part, skill_node, task_tree
         from vtbt.backends.mujoco.backend import MujocoBackend
 
         # the tree's own first steps up to the felt grasp (and its blackboard, search line moved), as
         # the demonstration and D take them
         bb, self.grasp_steps, _ = _grasp_part(search_z)
         for node_name, params in (grasp_params or {}).items():  # checked by grasp_changes()
-            node = _named(self.grasp_steps, node_name)
+            node = skill_node(self.grasp_steps, node_name)
             node["params"] = {**node.get("params", {}), **params}
         self.doc = {**task_tree(), "blackboard": bb}
         steps = self.doc["root"]["sequence"]
@@ -204,9 +188,11 @@ class Station:
 
 def rest_with(st: Station, over: dict[str, dict[str, Any]]) -> list[dict[str, Any]]:
     """The tree's steps after the grasp, the named skill nodes' params changed (checked by load_variants)."""
+    from skills.force_tracking_enclose.collect import skill_node
+
     rest = copy.deepcopy(st.rest)
     for node_name, params in over.items():
-        node = _named(rest, node_name)
+        node = skill_node(rest, node_name)
         node["params"] = {**node.get("params", {}), **params}
     return rest
 
