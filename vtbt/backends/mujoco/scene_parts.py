@@ -157,15 +157,17 @@ class MujocoClothLock:
         force = [0.0, 0.0]
         pts: list[np.ndarray] = []
         f6 = np.zeros(6)
-        for i in range(d.ncon):
-            c = d.contact[i]
-            if c.flex[0] != self.flex and c.flex[1] != self.flex:
-                continue
+        if d.ncon == 0:
+            return 0.0, None
+        con = d.contact  # judged 500 times a second: the contacts are sifted as arrays, in their order
+        geom, pos = con.geom, con.pos
+        on_flex = np.flatnonzero((con.flex == self.flex).any(axis=1))
+        for i in on_flex[np.isin(geom[on_flex], self.pads).any(axis=1)]:
             for k, pad in enumerate(self.pads):
-                if c.geom[0] == pad or c.geom[1] == pad:
-                    mujoco.mj_contactForce(m, d, i, f6)
+                if geom[i, 0] == pad or geom[i, 1] == pad:
+                    mujoco.mj_contactForce(m, d, int(i), f6)
                     force[k] += abs(f6[0])
-                    pts.append(c.pos.copy())
+                    pts.append(pos[i].copy())
         return min(force), (np.mean(pts, axis=0) if pts else None)
 
     def after_step(self, t: float) -> None:
