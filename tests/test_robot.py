@@ -234,6 +234,16 @@ def test_pick_and_place_tree_moves_the_block(vtbt_harness):
     assert res.outputs["overhead_rgb"].shape == (480, 640, 3)
 
 
+def test_move_to_pose_reports_where_the_tool_ended(vtbt_harness):
+    b = MujocoBackend(robot="kinova_gen3_2f85")
+    goal = [0.45, 0.05, 0.35]
+    res = vtbt_harness.run_skill("move_to_pose", backend=b, max_time_s=20,
+                                 inputs={"position": [0.45, 0.05, 0.40], "offset": [0.0, 0.0, -0.05]})
+    assert res.status == "SUCCESS", res.reason
+    assert np.linalg.norm(np.asarray(res.outputs["reached_position"]) - goal) < 0.005
+    assert np.allclose(res.outputs["reached"][:3, 3], res.outputs["reached_position"])
+
+
 def test_unreachable_pose_is_a_clear_failure(vtbt_harness):
     b = MujocoBackend(robot="kinova_gen3_2f85")
     res = vtbt_harness.run_skill("move_to_pose", inputs={"position": [2.0, 0.0, 0.5]}, backend=b)

@@ -59,6 +59,21 @@ root:
               - skill: cloth_held
                 name: grasp_felt
                 params: {pads: [left_pad, right_pad], locks: [cloth_lock], hold_s: 0.3, timeout_s: 2.0}
+              - name: grasp_deeper             # one pad feels no shirt: the pinch caught the very edge;
+                sequence:                      # regrasp 1 cm further in, from here (going back drags it)
+                  - skill: open_gripper
+                    name: open_at_the_edge
+                  - skill: move_to_pose
+                    name: one_cm_further_in
+                    params: {linear: true, speed_m_s: 0.02}
+                    inputs: {position: "{x_grasp}", rpy_deg: "{tool}", offset: [0.01, 0.0, 0.0]}
+                    outputs: {reached_position: "{x_grasp}"}
+                  - skill: close_gripper
+                    name: close_further_in
+                    params: {force_n: 10.0, expect_object: false}
+                  - skill: cloth_held
+                    name: deeper_grasp_felt
+                    params: {pads: [left_pad, right_pad], locks: [cloth_lock], hold_s: 0.3, timeout_s: 2.0}
               - name: reopen
                 sequence:
                   - skill: open_gripper

@@ -32,7 +32,8 @@ class MoveToPose(MotionSkill):
         "rpy_deg": Port("vec3", "goal tool roll, pitch, yaw in degrees (default: pointing down)", default=[180.0, 0.0, 0.0]),
         "offset": Port("vec3", "added to the position, m (e.g. [0, 0, 0.1] = 10 cm above)", default=[0.0, 0.0, 0.0]),
     }
-    outputs = {"reached": Port("pose", "tool pose at the end")}
+    outputs = {"reached": Port("pose", "tool pose at the end"),
+               "reached_position": Port("vec3", "tool position at the end (world, m): where a grasp made there is")}
 
     def goal(self) -> np.ndarray:
         X = self.read("pose")
@@ -56,4 +57,6 @@ class MoveToPose(MotionSkill):
         return self.part.move_joints(ik.q, self.p["speed_scale"])
 
     def finished(self, status) -> None:
-        self.write("reached", self.part.fk())
+        X = self.part.fk()
+        self.write("reached", X)
+        self.write("reached_position", np.array(X, float)[:3, 3])

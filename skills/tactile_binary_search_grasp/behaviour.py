@@ -22,6 +22,10 @@ cloth, the fingers stay closed. On the simulated station every release and re-ap
 hanging shirt, so a separate grasp after the search would close on a shirt that is no longer
 where it was felt.
 
+The calibration is refused (FAILURE) if the pad feels contact at ``x_left``: the threshold is
+only meaningful between empty fingers, and a shirt dragged along by an earlier grasp can hang
+there.
+
 One deviation, a ``margin`` (default 0.005) subtracted from the threshold: when the empty-pad
 images differ only by independent sensor noise, ``min`` of two noise samples still lies above a
 third about one time in three, so an empty probe would read as cloth that often. Empty-vs-empty
@@ -120,7 +124,11 @@ class TactileBinarySearchGrasp(StepwiseSkill):
         images = {}
         for name, width in (("minus", w - delta), ("w", w), ("plus", w + delta)):  # lines 1-3
             yield from self._close(max(width, 0.0))
-            images[name] = self._image()
+            frame = self.pad.read()
+            if frame.contact:  # a threshold calibrated on cloth would read every probe as cloth
+                raise VtbtError(f"the fingers are not empty at x_left {np.round(xl, 3).tolist()} (the pad presses "
+                                f"{frame.normal_force_n:.2f} N): the empty-finger threshold cannot be calibrated there")
+            images[name] = frame.image
         T_w = images["w"]
         threshold = min(ssim(T_w, images["minus"]), ssim(T_w, images["plus"])) - self.p["margin"]  # line 4
         self.write("threshold", threshold)

@@ -53,6 +53,15 @@ def test_a_range_without_cloth_fails_clearly(tmp_path, vtbt_harness):
     assert res.status == "FAILURE" and "holds no cloth" in res.reason
 
 
+def test_cloth_between_the_fingers_at_x_left_refuses_the_calibration(tmp_path, vtbt_harness):
+    """A threshold calibrated on cloth would read every probe as cloth and put x_grasp at x_left's end."""
+    edge = cloth_setup(tmp_path, 13)
+    res = vtbt_harness.run_skill("tactile_binary_search_grasp", robot=str(tmp_path), params={"verify_right": False},
+                                 inputs={"x_left": [edge + 0.03, 0.0, 0.42], "x_right": [edge + 0.06, 0.0, 0.42]},
+                                 max_time_s=60)
+    assert res.status == "FAILURE" and "not empty at x_left" in res.reason, res.reason
+
+
 def test_retreating_between_probes_finds_the_same_edge(tmp_path, vtbt_harness):
     """With ``retreat`` each probe starts from x_left (as on the hanging shirt); same edge, same probes."""
     edge = cloth_setup(tmp_path, 13)
