@@ -3,7 +3,8 @@ description: >
   The T-shirt paper's pipeline (Sec. III): the hanger's right half is inside the shirt and its
   other end is free; the shirt's left half hangs below it. Find the shirt's edge on a search line
   by touch (Algorithm 1, retried once from a wider range) and keep the confirming probe, 1.5 cm
-  inside the edge, closed as the grasp (search once more if the pads feel no shirt), walk the enclosing trajectory
+  inside the edge, closed as the grasp (one pad feels no shirt: regrasp 1 cm further in; search once
+  more if that fails too), walk the enclosing trajectory
   tracking the demonstration's shear (Algorithm 2; the force limit stops it and releases the shirt
   safely) while the front camera watches the free arm: still bare at the top of the lift, the
   collar missed the tip, so lower the shirt back along the path and walk once more, reaching
