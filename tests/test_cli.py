@@ -95,6 +95,33 @@ def test_run_writes_the_trees_outputs(tmp_path):
     assert got["n"] == 1 and got["m"] == 2
 
 
+def test_outputs_keep_a_camera_frame_whole_beside_the_json(tmp_path):
+    import json
+
+    import numpy as np
+
+    from vtbt.robot.messages import CameraFrame
+    from vtbt.runtime.outputs import write_outputs
+
+    rng = np.random.default_rng(0)
+    rgb = rng.integers(0, 255, (48, 64, 3), dtype=np.uint8)
+    depth = rng.random((48, 64)).astype(np.float32)
+    frame = CameraFrame(1.5, rgb, depth, np.eye(3), np.eye(4), objects={3: "hanger"},
+                        regions={"collar": depth > 0.5})
+    written = write_outputs(tmp_path / "o.json", {"bare_view": frame, "margin": np.float64(-0.01), "n": 2})
+    assert written == [tmp_path / "o.json", tmp_path / "o.npz"]
+    got = json.loads((tmp_path / "o.json").read_text())
+    assert got["margin"] == -0.01 and got["n"] == 2
+    view = got["bare_view"]
+    assert view["type"] == "CameraFrame" and view["stamp_s"] == 1.5 and view["objects"] == {"3": "hanger"}
+    assert view["K"] == np.eye(3).tolist()  # small arrays stay in the JSON
+    arrays = np.load(tmp_path / view["rgb"]["npz"])
+    assert view["rgb"]["shape"] == [48, 64, 3] and np.array_equal(arrays[view["rgb"]["key"]], rgb)
+    assert np.array_equal(arrays[view["depth_m"]["key"]], depth)
+    assert np.array_equal(arrays[view["regions"]["collar"]["key"]], depth > 0.5)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["o.json", "o.npz"]  # no temporary left
+
+
 def test_runs_started_in_the_same_second_get_their_own_log_folders(tmp_path):
     from vtbt.cli import _fresh_log_dir
 

@@ -125,18 +125,11 @@ def _fresh_log_dir(base: str) -> str:
 
 
 def _write_outputs(path: str, outputs: dict[str, Any]) -> None:
-    """The root scope's blackboard at the end of a run, as JSON (what the tree wrote: a grasp pose,
-    a force profile); numpy values as the recorder writes them, anything else JSON cannot hold as
-    its repr. Written atomically."""
-    import json
+    """The root scope's blackboard at the end of a run (what the tree wrote: a grasp pose, a force
+    profile): JSON, with big arrays (camera frames) in an .npz beside it."""
+    from .runtime.outputs import write_outputs
 
-    from .runtime.recorder import _json
-
-    def default(v: Any) -> Any:
-        plain = _json(v)
-        return repr(v) if plain is v else plain
-
-    _atomic_write(path, json.dumps(outputs, default=default))
+    write_outputs(path, outputs)
 
 
 def cmd_log(ns: argparse.Namespace) -> int:
