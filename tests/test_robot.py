@@ -202,6 +202,49 @@ def test_wrench_limit_stops_the_arm_with_peak_at_most_1_5_f(limit_n, speed, solr
     assert _wall_force(b) < limit_n  # it does not keep pressing
 
 
+@pytest.mark.parametrize("depth,tolerance,reached", [(0.003, None, False), (0.003, 0.005, True), (0.01, 0.005, False)])
+def test_a_linear_move_held_short_by_a_load_is_reached_only_within_its_tolerance(depth, tolerance, reached):
+    """A goal inside a soft wall: the wall holds the tool short of it (as a held shirt drags the
+    walk's arm). Strict, that aborts at the settle deadline; a tolerance accepts what lies within it."""
+    b = MujocoBackend(robot=WALL)
+    b.start(0)
+    b.model.geom_solref[mujoco.mj_name2id(b.model, mujoco.mjtObj.mjOBJ_GEOM, "wall"), 0] = 0.05
+    arm, X = _near_wall(b, 0.01)
+    arm.ctrl.cfg.wrench_limit_n = 1000.0
+    goal = X.copy()
+    goal[0, 3] += 0.01 + depth
+    st = b.run_until(arm.move_linear(goal, speed_m_s=0.02, tolerance_m=tolerance), 8000)
+    short = float(np.linalg.norm(goal[:3, 3] - arm.fk()[:3, 3]))
+    assert 0.5 * depth < short < depth  # the wall did hold it short
+    if reached:
+        assert st.state == "succeeded" and "within tolerance" in st.reason, st.reason
+        assert arm.state().fault == ""
+    else:
+        assert st.state == "aborted" and st.reason.startswith("did not settle"), st.reason
+
+
+@pytest.mark.parametrize("amplitude_n,tolerance,reached", [(3.0, None, False), (3.0, 0.005, True), (12.0, 0.005, False)])
+def test_a_linear_move_rocked_by_a_load_is_reached_if_it_stays_within_its_tolerance(amplitude_n, tolerance, reached):
+    """A 2 Hz push on the gripper keeps the tool moving about the goal (as a swinging shirt does):
+    never still, it cannot settle strictly; kept within the tolerance for a second, it is reached."""
+    b = MujocoBackend(robot=WALL)
+    b.start(0)
+    arm = _arms(b)[0]
+    body = mujoco.mj_name2id(b.model, mujoco.mjtObj.mjOBJ_BODY, "kinova_gen3_2f85/gripper_base")
+    goal = arm.fk()
+    goal[2, 3] += 0.03
+    st = arm.move_linear(goal, speed_m_s=0.05, tolerance_m=tolerance)
+    for _ in range(6000):
+        b.data.xfrc_applied[body, 0] = amplitude_n * np.sin(2 * np.pi * 2.0 * b.data.time)
+        b.step()
+        if st.done:
+            break
+    if reached:
+        assert st.state == "succeeded" and "within tolerance" in st.reason, st.reason
+    else:
+        assert st.state == "aborted" and st.reason.startswith("did not settle"), st.reason
+
+
 def test_watchdog_stops_a_stream_that_goes_quiet(gen3):
     b = gen3
     b.start(0)

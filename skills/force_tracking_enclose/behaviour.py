@@ -110,6 +110,9 @@ class ForceTrackingEnclose(StepwiseSkill):
                          "so a station may walk a little behind the hanger plane", range=(None, None)),
         "speed_m_s": Param("float", 0.05, "speed between waypoints", range=(0.001, 0.5)),
         "settle_s": Param("float", 0.15, "wait at each waypoint before reading the pad", range=(0.0, None)),
+        "waypoint_tolerance_m": Param("float", 0.003, "a waypoint the shirt's pull holds the arm short of counts as "
+                                      "reached within this (the pad is read where the arm is); further short, the "
+                                      "walk aborts", range=(0.001, 0.02)),
         "force_limit_px": Param("float", 10.0, "abort above this mean marker displacement", range=(0.0, None)),
         "explore_m": Param("float", 0.01, "gradient: exploration step", range=(1e-4, 0.1)),
         "damping_px_per_m": Param("float", 50.0, "gradient: damping of the least-squares step", range=(0.0, None)),
@@ -158,9 +161,10 @@ class ForceTrackingEnclose(StepwiseSkill):
         return np.array([self.origin[0] + x[0], self.p["plane_y"], self.origin[2] + x[1]])
 
     def _go(self, x: np.ndarray) -> Iterator[None]:
-        """Move to plane point ``x`` (relative to the grasp), settle, read the pad: self.F."""
-        yield from self.wait(self.arm.move_linear(pose(self._world(x), self.p["rpy_deg"]),
-                                                  speed_m_s=self.p["speed_m_s"]))
+        """Move to plane point ``x`` (relative to the grasp), settle, read the pad: self.F. (The dataset
+        scan has no waypoint tolerance: a point of D must be where it says.)"""
+        yield from self.wait(self.arm.move_linear(pose(self._world(x), self.p["rpy_deg"]), speed_m_s=self.p["speed_m_s"],
+                                                  tolerance_m=self.p.get("waypoint_tolerance_m")))
         yield from self.settle(self.p["settle_s"])
         self.F = plane_force(self.pad.read())
         mag = float(np.linalg.norm(self.F))

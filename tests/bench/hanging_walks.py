@@ -181,7 +181,8 @@ class Station:
                 t = self.truth()
                 self.trace.append((b.clock.now_s(), t.vertices["shirt"].copy(), t.points["tcp"].copy()))
             b.advance(period)
-        failed = [n.name for n in root.iterate()  # where each failure began (a decorator's own, too)
+        failed = [n.name + (f" ({n.feedback_message})" if n.feedback_message else "")  # where each failure
+                  for n in root.iterate()                                                # began, and why
                   if n.status is Status.FAILURE and not any(c.status is Status.FAILURE for c in n.children)]
         return root.status.name, failed
 

@@ -83,6 +83,8 @@ class ArmController:
             v = np.array([cmd.speed_m_s, cmd.speed_rad_s])
             self.timing = PathTiming(length, v, 4 * v, 40 * v)
             self.mode = "linear"
+            self.tolerance_m = cmd.tolerance_m
+            self.in_band_since: float | None = None
             status.info["duration_s"] = self.timing.duration
         elif isinstance(cmd, ImpedanceHold):
             self.target = np.asarray(cmd.X_WT_target, float)
@@ -190,8 +192,18 @@ class ArmController:
                 pe, re = float(np.linalg.norm(e[:3])), float(np.linalg.norm(e[3:]))
                 if pe < 1e-3 and re < np.radians(1.0) and float(np.linalg.norm(v[:3])) < 0.005:
                     self._finish(q, f"reached pose (error {pe * 1e3:.2f} mm, {np.degrees(re):.2f} deg)")
-                elif te > self.timing.duration + 3.0:
-                    self._halt(q, f"did not settle at the pose: error {pe * 1e3:.1f} mm, {np.degrees(re):.1f} deg")
+                else:  # a load that drags or rocks the tool: kept inside a tolerance for a second will do
+                    tol = self.tolerance_m
+                    inside = tol is not None and pe < tol and re < np.radians(1.0)
+                    self.in_band_since = (te if self.in_band_since is None else self.in_band_since) if inside else None
+                    if te > self.timing.duration + 3.0:
+                        if self.in_band_since is not None and te - self.in_band_since >= 1.0:
+                            self._finish(q, f"reached pose within tolerance ({pe * 1e3:.2f} mm, {np.degrees(re):.2f} deg; "
+                                            f"within {tol * 1e3:.1f} mm for {te - self.in_band_since:.1f} s)")
+                        else:
+                            speed = float(np.linalg.norm(v[:3]))
+                            self._halt(q, f"did not settle at the pose: error {pe * 1e3:.1f} mm, {np.degrees(re):.1f} deg, "
+                                          f"moving at {speed * 1e3:.1f} mm/s")
             elif self.mode == "impedance":
                 self.status.info["error_m"] = float(np.linalg.norm(e[:3]))
                 self.status.info["force_n"] = force

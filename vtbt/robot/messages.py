@@ -78,9 +78,14 @@ class JointMove:
 
 @dataclass(frozen=True)
 class LinearMove:
+    """``tolerance_m``: a pose the arm has not settled at within 1 mm by the settle deadline (a load
+    drags or rocks the tool, e.g. a held shirt) counts as reached if it stayed within this for the
+    last second; None: strict."""
+
     X_WT_goal: np.ndarray
     speed_m_s: float = 0.1
     speed_rad_s: float = 0.5
+    tolerance_m: float | None = None
 
 
 @dataclass(frozen=True)

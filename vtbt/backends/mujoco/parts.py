@@ -87,10 +87,12 @@ class MujocoArm:
         _emit(self, "move_joints", q_goal=q_goal, speed_scale=speed_scale)
         return self.ctrl.command(JointMove(np.asarray(q_goal, float), speed_scale), self.data.time, self.q())
 
-    def move_linear(self, X_WT: np.ndarray, speed_m_s: float | None = None, speed_rad_s: float | None = None) -> MotionStatus:
+    def move_linear(self, X_WT: np.ndarray, speed_m_s: float | None = None, speed_rad_s: float | None = None,
+                    tolerance_m: float | None = None) -> MotionStatus:
         cmd = LinearMove(np.asarray(X_WT, float), speed_m_s or self.cfg.linear_speed_m_s,
-                         speed_rad_s or self.cfg.angular_speed_rad_s)
-        _emit(self, "move_linear", X_WT=cmd.X_WT_goal, speed_m_s=cmd.speed_m_s, speed_rad_s=cmd.speed_rad_s)
+                         speed_rad_s or self.cfg.angular_speed_rad_s, tolerance_m)
+        _emit(self, "move_linear", X_WT=cmd.X_WT_goal, speed_m_s=cmd.speed_m_s, speed_rad_s=cmd.speed_rad_s,
+              tolerance_m=tolerance_m)
         return self.ctrl.command(cmd, self.data.time, self.q())
 
     def impedance(self, X_WT: np.ndarray, stiffness: tuple[float, float] | None = None) -> MotionStatus:
