@@ -245,6 +245,34 @@ def test_a_linear_move_rocked_by_a_load_is_reached_if_it_stays_within_its_tolera
         assert st.state == "aborted" and st.reason.startswith("did not settle"), st.reason
 
 
+@pytest.mark.parametrize("settle_timeout_s,reached", [(3.0, False), (5.0, True)])
+def test_a_linear_move_held_back_then_let_go_settles_within_its_settle_timeout(settle_timeout_s, reached):
+    """A pull holds the tool back until 2.5 s after the timed motion (as a shirt caught on the hanger
+    tip does, then slips): the default 3 s is too short to settle after it; 5 s is enough."""
+    b = MujocoBackend(robot=WALL)
+    b.start(0)
+    arm = _arms(b)[0]
+    body = mujoco.mj_name2id(b.model, mujoco.mjtObj.mjOBJ_BODY, "kinova_gen3_2f85/gripper_base")
+    goal = arm.fk()
+    goal[2, 3] += 0.03
+    t0 = b.data.time
+    st = arm.move_linear(goal, speed_m_s=0.05, settle_timeout_s=settle_timeout_s)
+    let_go = t0 + st.info["duration_s"] + 2.5
+    held_back = 0.0
+    for _ in range(6000):
+        b.data.xfrc_applied[body, 2] = -26.0 if b.data.time < let_go else 0.0
+        if abs(b.data.time - let_go) < 0.003:
+            held_back = float(np.linalg.norm(goal[:3, 3] - arm.fk()[:3, 3]))
+        b.step()
+        if st.done:
+            break
+    assert held_back > 0.005, st.reason  # it was held well off the goal when let go
+    if reached:
+        assert st.state == "succeeded" and st.reason.startswith("reached pose"), st.reason
+    else:
+        assert st.state == "aborted" and st.reason.startswith("did not settle"), st.reason
+
+
 def test_watchdog_stops_a_stream_that_goes_quiet(gen3):
     b = gen3
     b.start(0)

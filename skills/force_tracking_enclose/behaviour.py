@@ -113,6 +113,8 @@ class ForceTrackingEnclose(StepwiseSkill):
         "waypoint_tolerance_m": Param("float", 0.003, "a waypoint the shirt's pull holds the arm short of counts as "
                                       "reached within this (the pad is read where the arm is); further short, the "
                                       "walk aborts", range=(0.001, 0.02)),
+        "waypoint_timeout_s": Param("float", 5.0, "time to settle at a waypoint after the motion (the shirt's pull "
+                                    "can hold the arm 2 cm back and then let it go with a jerk)", range=(0.5, 30.0)),
         "force_limit_px": Param("float", 10.0, "abort above this mean marker displacement", range=(0.0, None)),
         "explore_m": Param("float", 0.01, "gradient: exploration step", range=(1e-4, 0.1)),
         "damping_px_per_m": Param("float", 50.0, "gradient: damping of the least-squares step", range=(0.0, None)),
@@ -164,7 +166,8 @@ class ForceTrackingEnclose(StepwiseSkill):
         """Move to plane point ``x`` (relative to the grasp), settle, read the pad: self.F. (The dataset
         scan has no waypoint tolerance: a point of D must be where it says.)"""
         yield from self.wait(self.arm.move_linear(pose(self._world(x), self.p["rpy_deg"]), speed_m_s=self.p["speed_m_s"],
-                                                  tolerance_m=self.p.get("waypoint_tolerance_m")))
+                                                  tolerance_m=self.p.get("waypoint_tolerance_m"),
+                                                  settle_timeout_s=self.p.get("waypoint_timeout_s", 3.0)))
         yield from self.settle(self.p["settle_s"])
         self.F = plane_force(self.pad.read())
         mag = float(np.linalg.norm(self.F))

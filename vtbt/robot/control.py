@@ -83,7 +83,7 @@ class ArmController:
             v = np.array([cmd.speed_m_s, cmd.speed_rad_s])
             self.timing = PathTiming(length, v, 4 * v, 40 * v)
             self.mode = "linear"
-            self.tolerance_m = cmd.tolerance_m
+            self.tolerance_m, self.settle_timeout_s = cmd.tolerance_m, cmd.settle_timeout_s
             self.in_band_since: float | None = None
             status.info["duration_s"] = self.timing.duration
         elif isinstance(cmd, ImpedanceHold):
@@ -196,7 +196,7 @@ class ArmController:
                     tol = self.tolerance_m
                     inside = tol is not None and pe < tol and re < np.radians(1.0)
                     self.in_band_since = (te if self.in_band_since is None else self.in_band_since) if inside else None
-                    if te > self.timing.duration + 3.0:
+                    if te > self.timing.duration + self.settle_timeout_s:
                         if self.in_band_since is not None and te - self.in_band_since >= 1.0:
                             self._finish(q, f"reached pose within tolerance ({pe * 1e3:.2f} mm, {np.degrees(re):.2f} deg; "
                                             f"within {tol * 1e3:.1f} mm for {te - self.in_band_since:.1f} s)")

@@ -78,14 +78,16 @@ class JointMove:
 
 @dataclass(frozen=True)
 class LinearMove:
-    """``tolerance_m``: a pose the arm has not settled at within 1 mm by the settle deadline (a load
-    drags or rocks the tool, e.g. a held shirt) counts as reached if it stayed within this for the
-    last second; None: strict."""
+    """The arm has ``settle_timeout_s`` after the timed motion to settle within 1 mm, 1 deg, else
+    the move aborts. ``tolerance_m``: a pose it has not settled at by then (a load drags or rocks the
+    tool, e.g. a held shirt) counts as reached if it stayed within this for the last second; None:
+    strict."""
 
     X_WT_goal: np.ndarray
     speed_m_s: float = 0.1
     speed_rad_s: float = 0.5
     tolerance_m: float | None = None
+    settle_timeout_s: float = 3.0
 
 
 @dataclass(frozen=True)

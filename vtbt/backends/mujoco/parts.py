@@ -88,11 +88,11 @@ class MujocoArm:
         return self.ctrl.command(JointMove(np.asarray(q_goal, float), speed_scale), self.data.time, self.q())
 
     def move_linear(self, X_WT: np.ndarray, speed_m_s: float | None = None, speed_rad_s: float | None = None,
-                    tolerance_m: float | None = None) -> MotionStatus:
+                    tolerance_m: float | None = None, settle_timeout_s: float = 3.0) -> MotionStatus:
         cmd = LinearMove(np.asarray(X_WT, float), speed_m_s or self.cfg.linear_speed_m_s,
-                         speed_rad_s or self.cfg.angular_speed_rad_s, tolerance_m)
+                         speed_rad_s or self.cfg.angular_speed_rad_s, tolerance_m, settle_timeout_s)
         _emit(self, "move_linear", X_WT=cmd.X_WT_goal, speed_m_s=cmd.speed_m_s, speed_rad_s=cmd.speed_rad_s,
-              tolerance_m=tolerance_m)
+              tolerance_m=tolerance_m, settle_timeout_s=settle_timeout_s)
         return self.ctrl.command(cmd, self.data.time, self.q())
 
     def impedance(self, X_WT: np.ndarray, stiffness: tuple[float, float] | None = None) -> MotionStatus:
