@@ -8,8 +8,8 @@ description: >
   tracking the demonstration's shear (Algorithm 2; the force limit stops it and releases the shirt
   safely) while the front camera watches the free arm: still bare at the top of the lift, the
   collar missed the tip, so lower the shirt back along the path and walk once more, reaching
-  15 % further out from the grasp, 0.75 cm nearer the hanger plane. Release, draw
-  the fingers out, report what the camera sees, and check from the scene that the shirt hangs on
+  15 % further out from the grasp, 0.75 cm nearer the hanger plane. Release (opening the fingers
+  only 3 cm, so they do not sweep the collar off the arm), draw the fingers out, report what the camera sees, and check from the scene that the shirt hangs on
   both hanger arms.
 robot: tshirt_hanging
 tick_hz: 50
@@ -175,6 +175,8 @@ root:
               name: report_abort
     - skill: open_gripper
       name: release
+      params: {width_m: 0.03}          # just wide enough to free the pinch: opened fully (14 cm) the fingers swept the
+                                       # collar off the free arm's outer end (measured on seed 6: 100 % -> 33 % inside)
     - skill: move_to_pose
       name: draw_fingers_out
       params: {linear: true, speed_m_s: 0.05}
