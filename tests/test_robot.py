@@ -216,9 +216,34 @@ def test_a_linear_move_held_short_by_a_load_is_reached_only_within_its_tolerance
     st = b.run_until(arm.move_linear(goal, speed_m_s=0.02, tolerance_m=tolerance), 8000)
     short = float(np.linalg.norm(goal[:3, 3] - arm.fk()[:3, 3]))
     assert 0.5 * depth < short < depth  # the wall did hold it short
+    _reached_or_not(st, reached, "reached pose within tolerance")
+    assert arm.state().fault == "" if reached else arm.state().fault.startswith("did not settle")
+
+
+def _pushed_move(push, **move_kwargs):
+    """A 3 cm move up while ``push(t)`` (N, world, on the gripper; t from the command) acts: the
+    motion's status, its duration and the tool's distance from the goal at every step."""
+    b = MujocoBackend(robot=WALL)
+    b.start(0)
+    arm = _arms(b)[0]
+    body = mujoco.mj_name2id(b.model, mujoco.mjtObj.mjOBJ_BODY, "kinova_gen3_2f85/gripper_base")
+    goal = arm.fk()
+    goal[2, 3] += 0.03
+    t0 = b.data.time
+    st = arm.move_linear(goal, speed_m_s=0.05, **move_kwargs)
+    off = []
+    for _ in range(6000):
+        b.data.xfrc_applied[body, :3] = push(b.data.time - t0, st.info["duration_s"])
+        b.step()
+        off.append((b.data.time - t0, float(np.linalg.norm(goal[:3, 3] - arm.fk()[:3, 3]))))
+        if st.done:
+            break
+    return st, off
+
+
+def _reached_or_not(st, reached: bool, how: str) -> None:
     if reached:
-        assert st.state == "succeeded" and "within tolerance" in st.reason, st.reason
-        assert arm.state().fault == ""
+        assert st.state == "succeeded" and st.reason.startswith(how), st.reason
     else:
         assert st.state == "aborted" and st.reason.startswith("did not settle"), st.reason
 
@@ -227,50 +252,19 @@ def test_a_linear_move_held_short_by_a_load_is_reached_only_within_its_tolerance
 def test_a_linear_move_rocked_by_a_load_is_reached_if_it_stays_within_its_tolerance(amplitude_n, tolerance, reached):
     """A 2 Hz push on the gripper keeps the tool moving about the goal (as a swinging shirt does):
     never still, it cannot settle strictly; kept within the tolerance for a second, it is reached."""
-    b = MujocoBackend(robot=WALL)
-    b.start(0)
-    arm = _arms(b)[0]
-    body = mujoco.mj_name2id(b.model, mujoco.mjtObj.mjOBJ_BODY, "kinova_gen3_2f85/gripper_base")
-    goal = arm.fk()
-    goal[2, 3] += 0.03
-    st = arm.move_linear(goal, speed_m_s=0.05, tolerance_m=tolerance)
-    for _ in range(6000):
-        b.data.xfrc_applied[body, 0] = amplitude_n * np.sin(2 * np.pi * 2.0 * b.data.time)
-        b.step()
-        if st.done:
-            break
-    if reached:
-        assert st.state == "succeeded" and "within tolerance" in st.reason, st.reason
-    else:
-        assert st.state == "aborted" and st.reason.startswith("did not settle"), st.reason
+    st, _ = _pushed_move(lambda t, _: [amplitude_n * np.sin(2 * np.pi * 2.0 * t), 0.0, 0.0], tolerance_m=tolerance)
+    _reached_or_not(st, reached, "reached pose within tolerance")
 
 
 @pytest.mark.parametrize("settle_timeout_s,reached", [(3.0, False), (5.0, True)])
 def test_a_linear_move_held_back_then_let_go_settles_within_its_settle_timeout(settle_timeout_s, reached):
     """A pull holds the tool back until 2.5 s after the timed motion (as a shirt caught on the hanger
     tip does, then slips): the default 3 s is too short to settle after it; 5 s is enough."""
-    b = MujocoBackend(robot=WALL)
-    b.start(0)
-    arm = _arms(b)[0]
-    body = mujoco.mj_name2id(b.model, mujoco.mjtObj.mjOBJ_BODY, "kinova_gen3_2f85/gripper_base")
-    goal = arm.fk()
-    goal[2, 3] += 0.03
-    t0 = b.data.time
-    st = arm.move_linear(goal, speed_m_s=0.05, settle_timeout_s=settle_timeout_s)
-    let_go = t0 + st.info["duration_s"] + 2.5
-    held_back = 0.0
-    for _ in range(6000):
-        b.data.xfrc_applied[body, 2] = -26.0 if b.data.time < let_go else 0.0
-        if abs(b.data.time - let_go) < 0.003:
-            held_back = float(np.linalg.norm(goal[:3, 3] - arm.fk()[:3, 3]))
-        b.step()
-        if st.done:
-            break
-    assert held_back > 0.005, st.reason  # it was held well off the goal when let go
-    if reached:
-        assert st.state == "succeeded" and st.reason.startswith("reached pose"), st.reason
-    else:
-        assert st.state == "aborted" and st.reason.startswith("did not settle"), st.reason
+    st, off = _pushed_move(lambda t, duration: [0.0, 0.0, -26.0 if t < duration + 2.5 else 0.0],
+                           settle_timeout_s=settle_timeout_s)
+    let_go = st.info["duration_s"] + 2.5
+    assert max(d for t, d in off if let_go - 0.5 < t < let_go) > 0.005  # held well off the goal until let go
+    _reached_or_not(st, reached, "reached pose (")
 
 
 def test_watchdog_stops_a_stream_that_goes_quiet(gen3):
