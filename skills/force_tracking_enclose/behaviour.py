@@ -110,9 +110,10 @@ class ForceTrackingEnclose(StepwiseSkill):
                          "so a station may walk a little behind the hanger plane", range=(None, None)),
         "speed_m_s": Param("float", 0.05, "speed between waypoints", range=(0.001, 0.5)),
         "settle_s": Param("float", 0.15, "wait at each waypoint before reading the pad", range=(0.0, None)),
-        "waypoint_tolerance_m": Param("float", 0.003, "a waypoint the shirt's pull holds the arm short of counts as "
-                                      "reached within this (the pad is read where the arm is); further short, the "
-                                      "walk aborts", range=(0.001, 0.02)),
+        "waypoint_tolerance_m": Param("float", 0.003, "a waypoint the arm has not settled at by waypoint_timeout_s "
+                                      "(the shirt drags or rocks it) counts as reached if the arm stayed within this "
+                                      "for the last second (the pad is read where the arm is); else the walk aborts",
+                                      range=(0.001, 0.02)),
         "waypoint_timeout_s": Param("float", 5.0, "time to settle at a waypoint after the motion (the shirt's pull "
                                     "can hold the arm 2 cm back and then let it go with a jerk)", range=(0.5, 30.0)),
         "force_limit_px": Param("float", 10.0, "abort above this mean marker displacement", range=(0.0, None)),
