@@ -165,10 +165,11 @@ class ForceTrackingEnclose(StepwiseSkill):
 
     def _go(self, x: np.ndarray) -> Iterator[None]:
         """Move to plane point ``x`` (relative to the grasp), settle, read the pad: self.F. (The dataset
-        scan has no waypoint tolerance: a point of D must be where it says.)"""
+        scan has no waypoint params: a point of D must be where it says, so its moves are strict.)"""
+        settling = {k: self.p[n] for n, k in (("waypoint_tolerance_m", "tolerance_m"),
+                                              ("waypoint_timeout_s", "settle_timeout_s")) if n in self.p}
         yield from self.wait(self.arm.move_linear(pose(self._world(x), self.p["rpy_deg"]), speed_m_s=self.p["speed_m_s"],
-                                                  tolerance_m=self.p.get("waypoint_tolerance_m"),
-                                                  settle_timeout_s=self.p.get("waypoint_timeout_s", 3.0)))
+                                                  **settling))
         yield from self.settle(self.p["settle_s"])
         self.F = plane_force(self.pad.read())
         mag = float(np.linalg.norm(self.F))

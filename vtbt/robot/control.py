@@ -194,8 +194,10 @@ class ArmController:
                     self._finish(q, f"reached pose (error {pe * 1e3:.2f} mm, {np.degrees(re):.2f} deg)")
                 else:  # a load that drags or rocks the tool: kept inside a tolerance for a second will do
                     tol = self.tolerance_m
-                    inside = tol is not None and pe < tol and re < np.radians(1.0)
-                    self.in_band_since = (te if self.in_band_since is None else self.in_band_since) if inside else None
+                    if tol is None or pe >= tol or re >= np.radians(1.0):
+                        self.in_band_since = None
+                    elif self.in_band_since is None:
+                        self.in_band_since = te
                     if te > self.timing.duration + self.settle_timeout_s:
                         if self.in_band_since is not None and te - self.in_band_since >= 1.0:
                             self._finish(q, f"reached pose within tolerance ({pe * 1e3:.2f} mm, {np.degrees(re):.2f} deg; "

@@ -16,6 +16,8 @@ from typing import Any
 
 import numpy as np
 
+from .recorder import write_atomic
+
 BIG = 256  # arrays with more elements than this go to the .npz
 
 
@@ -51,14 +53,11 @@ def write_outputs(path: str | os.PathLike[str], outputs: dict[str, Any]) -> list
     npz = path.with_suffix(".npz")
     values, arrays = to_plain(outputs, npz.name)
     text = json.dumps(values)
-    written = []
     if arrays:
-        tmp = npz.with_name(f".{npz.name}.tmp-{os.getpid()}")
-        with open(tmp, "wb") as f:
-            np.savez_compressed(f, **arrays)
-        os.replace(tmp, npz)
-        written.append(npz)
-    tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
-    tmp.write_text(text, encoding="utf-8")
-    os.replace(tmp, path)
-    return [path, *written]
+        def save(tmp: Path) -> None:
+            with open(tmp, "wb") as f:
+                np.savez_compressed(f, **arrays)
+
+        write_atomic(npz, save)
+    write_atomic(path, lambda tmp: tmp.write_text(text, encoding="utf-8"))
+    return [path, npz] if arrays else [path]
