@@ -87,3 +87,26 @@ def test_hanging_walks_bench_checks_its_variants_file(tmp_path, capsys):
     assert walks.grasp_changes(["search.grasp_offset_m=0.005", "search.force_n=8"]) == {
         "search": {"grasp_offset_m": 0.005, "force_n": 8}}
     assert not (tmp_path / "out").exists()
+
+
+def test_hanging_walks_bench_names_each_failure_and_why_also_those_recovered_from():
+    """The bench reports where each failure began and why, from the run's status events: also a
+    branch the tree recovered from (a fallback's first way), not only what is still failed at the end."""
+    import importlib.util
+    from pathlib import Path
+
+    from vtbt.testing import Harness
+
+    spec = importlib.util.spec_from_file_location("hanging_walks", Path(__file__).parent / "bench" / "hanging_walks.py")
+    walks = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(walks)
+    tree = {"tree": "recovers", "root": {"name": "outer", "sequence": [
+        {"name": "either", "fallback": [
+            {"name": "first_way", "force_failure": {"skill": "log", "name": "say", "params": {"message": "trying"}}},
+            {"skill": "log", "name": "second_way", "params": {"message": "recovered"}}]},
+        {"name": "check", "condition": "{n} > 1"}]}}
+    res = Harness("mock").run_tree(tree, blackboard={"n": 0})
+    assert res.status == "FAILURE"
+    said = walks.failures(res.events)
+    assert said[0] == "first_way (forced failure (say succeeded))", said
+    assert len(said) == 2 and said[1].startswith("check ("), said  # the condition's own reason; no 'because' echoes

@@ -164,27 +164,35 @@ class Station:
         import py_trees
         from py_trees.common import Status
 
+        from vtbt.bt.monitor import Monitor, attach
         from vtbt.bt.skill import _STORAGE, RunContext
 
         b = self.backend
         for k, v in tree.initial.items():
             _STORAGE.setdefault(k, v)
         root = tree.build(RunContext(clock=b.clock, robot=b.robot, log=lambda e: None))
+        monitor = Monitor(None, b.clock.now_s)  # kept in memory: why each node failed, also inside a branch left behind
+        attach(root, monitor)
         bt = py_trees.trees.BehaviourTree(root)
         bt.setup(timeout=30.0, robot=b.robot, clock=b.clock)
         period, t0 = 1.0 / float(self.doc.get("tick_hz", 50)), b.clock.now_s()
         while True:
             bt.tick()
+            monitor.flush()
             if root.status in (Status.SUCCESS, Status.FAILURE) or b.clock.now_s() - t0 > limit_s:
                 break
             if self.tracing and (not self.trace or b.clock.now_s() - self.trace[-1][0] >= 1.0):
                 t = self.truth()
                 self.trace.append((b.clock.now_s(), t.vertices["shirt"].copy(), t.points["tcp"].copy()))
             b.advance(period)
-        failed = [n.name + (f" ({n.feedback_message})" if n.feedback_message else "")  # where each failure
-                  for n in root.iterate()                                                # began, and why
-                  if n.status is Status.FAILURE and not any(c.status is Status.FAILURE for c in n.children)]
-        return root.status.name, failed
+        return root.status.name, failures(monitor.events())
+
+
+def failures(events: list[dict[str, Any]]) -> list[str]:
+    """Each failure that began at a node, in order, with its reason: also those inside a branch the
+    tree left behind (a fallback's walk that hit the limit), whose status is gone by the end."""
+    return [f"{e['node'].rsplit('/', 1)[-1]} ({e['reason']})" for e in events
+            if e.get("to") == "FAILURE" and e.get("reason") and not e["reason"].startswith("because ")]
 
 
 def rest_with(st: Station, over: dict[str, dict[str, Any]]) -> list[dict[str, Any]]:
