@@ -190,9 +190,10 @@ class Station:
 
 def failures(events: list[dict[str, Any]]) -> list[str]:
     """Each failure that began at a node, in order, with its reason: also those inside a branch the
-    tree left behind (a fallback's walk that hit the limit), whose status is gone by the end."""
-    return [f"{e['node'].rsplit('/', 1)[-1]} ({e['reason']})" for e in events
-            if e.get("to") == "FAILURE" and e.get("reason") and not e["reason"].startswith("because ")]
+    tree left behind (a fallback's walk that hit the limit), whose status is gone by the end. A node
+    that failed without saying why is named alone; one failing because a child did is left out."""
+    return [e["node"].rsplit("/", 1)[-1] + (f" ({e['reason']})" if e.get("reason") else "") for e in events
+            if e.get("to") == "FAILURE" and not e.get("reason", "").startswith("because ")]
 
 
 def rest_with(st: Station, over: dict[str, dict[str, Any]]) -> list[dict[str, Any]]:
