@@ -9,8 +9,8 @@ description: >
   safely) while the front camera watches the free arm: still bare at the top of the lift, the
   collar missed the tip, so lower the shirt back along the path and walk once more, reaching
   15 % further out from the grasp, 0.75 cm nearer the hanger plane. Release (opening the fingers
-  only 3 cm, so they do not sweep the collar off the arm), draw the fingers out, report what the camera sees, and check from the scene that the shirt hangs on
-  both hanger arms.
+  only 3 cm, so they do not sweep the collar off the arm), draw the fingers out, report what the
+  camera sees, and check from the scene that the shirt hangs on both hanger arms.
 robot: tshirt_hanging
 tick_hz: 50
 blackboard:

@@ -76,6 +76,9 @@ class JointMove:
     speed_scale: float = 1.0
 
 
+LINEAR_SETTLE_TIMEOUT_S = 3.0  # a linear move's default time to settle after its timed motion
+
+
 @dataclass(frozen=True)
 class LinearMove:
     """The arm has ``settle_timeout_s`` after the timed motion to settle within 1 mm, 1 deg, else
@@ -87,7 +90,7 @@ class LinearMove:
     speed_m_s: float = 0.1
     speed_rad_s: float = 0.5
     tolerance_m: float | None = None
-    settle_timeout_s: float = 3.0
+    settle_timeout_s: float = LINEAR_SETTLE_TIMEOUT_S
 
 
 @dataclass(frozen=True)

@@ -11,8 +11,8 @@ import numpy as np
 from ...robot.config import ArmConfig, CameraConfig, GripperConfig
 from ...robot.control import ArmController, GripperController
 from ...robot.kinematics import IKResult, Kinematics
-from ...robot.messages import (ArmState, CameraFrame, GripperState, ImpedanceHold, JointMove, LinearMove,
-                               MotionStatus, Stop, StreamTarget)
+from ...robot.messages import (LINEAR_SETTLE_TIMEOUT_S, ArmState, CameraFrame, GripperState, ImpedanceHold, JointMove,
+                               LinearMove, MotionStatus, Stop, StreamTarget)
 from ...errors import VtbtError
 from .gl import renderer
 from .sensors import frame_due
@@ -88,7 +88,7 @@ class MujocoArm:
         return self.ctrl.command(JointMove(np.asarray(q_goal, float), speed_scale), self.data.time, self.q())
 
     def move_linear(self, X_WT: np.ndarray, speed_m_s: float | None = None, speed_rad_s: float | None = None,
-                    tolerance_m: float | None = None, settle_timeout_s: float = 3.0) -> MotionStatus:
+                    tolerance_m: float | None = None, settle_timeout_s: float = LINEAR_SETTLE_TIMEOUT_S) -> MotionStatus:
         cmd = LinearMove(np.asarray(X_WT, float), speed_m_s or self.cfg.linear_speed_m_s,
                          speed_rad_s or self.cfg.angular_speed_rad_s, tolerance_m, settle_timeout_s)
         _emit(self, "move_linear", X_WT=cmd.X_WT_goal, speed_m_s=cmd.speed_m_s, speed_rad_s=cmd.speed_rad_s,
