@@ -110,3 +110,17 @@ def test_hanging_walks_bench_names_each_failure_and_why_also_those_recovered_fro
     said = walks.failures(res.events)
     assert said[0] == "first_way (forced failure (say succeeded))", said
     assert len(said) == 2 and said[1].startswith("check ("), said  # the condition's own reason; no 'because' echoes
+    # the step under way when the pinch let go: a slip during the walk is reported, the tree's own release is not
+    ev = lambda node, to: {"node": f"t/{node}", "to": to}  # noqa: E731
+    walk = [ev("seq", "RUNNING"), ev("seq/walk_and_measure", "RUNNING"), ev("seq/walk_and_measure/walk", "RUNNING"),
+            ev("seq/walk_and_measure/watch", "RUNNING")]
+    assert walks.step_under_way(walk) == "walk_and_measure"
+    assert walks.step_under_way(walk + [ev("seq/walk_and_measure/watch", "SUCCESS")]) == "walk"
+    done = [ev("seq/walk_and_measure/walk", "SUCCESS"), ev("seq/walk_and_measure/watch", "HALTED"),
+            ev("seq/walk_and_measure", "SUCCESS"), ev("seq/release", "RUNNING")]
+    assert walks.step_under_way(walk + done) == "release"
+    assert walks.step_under_way(res.events) == ""  # all done within one tick
+    row = {"seed": 3, "variant": "v", "status": "FAILURE", "failed": [], "let_go": {"during": "walk", "tcp_xz": [0.41, 0.65]}}
+    assert "(slipped out during walk at x 0.410 z 0.650)" in walks.table([row], header=False)
+    row["let_go"]["during"] = "release"
+    assert "slipped" not in walks.table([row], header=False)

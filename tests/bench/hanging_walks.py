@@ -45,6 +45,7 @@ ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
 
 TAIL = ("release", "draw_fingers_out", "let_it_settle", "hangs_on_both_arms")
+RELEASES = ("release", "let_go", "open_at_the_edge", "let_go_empty")  # the hanging tree's steps that open the fingers
 
 
 def load_variants(path: str | None, walk_params: set[str], rest: bool = False) -> dict[str, dict[str, Any]]:
@@ -154,6 +155,16 @@ class Station:
             Path(path).write_text(yaml.safe_dump(doc, sort_keys=False))
             return load_tree(path, provided={k.lstrip("/") for k in _STORAGE})
 
+    def lock(self) -> Any:
+        """The gripper's cloth lock (None on a robot without one)."""
+        from vtbt.errors import VtbtError
+        from vtbt.robot.interfaces import ClothLock
+
+        try:
+            return self.backend.robot.part("cloth_lock", ClothLock)
+        except VtbtError:  # a station without a lock has no slip to report
+            return None
+
     def truth(self) -> Any:
         from vtbt.robot.interfaces import SceneTruth
 
@@ -176,9 +187,14 @@ class Station:
         bt = py_trees.trees.BehaviourTree(root)
         bt.setup(timeout=30.0, robot=b.robot, clock=b.clock)
         period, t0 = 1.0 / float(self.doc.get("tick_hz", 50)), b.clock.now_s()
+        lock, self.let_go = self.lock(), None
+        held = lock is not None and lock.state().locked
         while True:
             bt.tick()
             monitor.flush()
+            if held and not lock.state().locked:  # the pinch let go: by the tree's hand, or the shirt slipped out
+                held = False
+                self.let_go = {"during": step_under_way(monitor.events()), "tcp_xz": self.truth().points["tcp"][[0, 2]].round(3).tolist()}
             if root.status in (Status.SUCCESS, Status.FAILURE) or b.clock.now_s() - t0 > limit_s:
                 break
             if self.tracing and (not self.trace or b.clock.now_s() - self.trace[-1][0] >= 1.0):
@@ -186,6 +202,26 @@ class Station:
                 self.trace.append((b.clock.now_s(), t.vertices["shirt"].copy(), t.points["tcp"].copy()))
             b.advance(period)
         return root.status.name, failures(monitor.events())
+
+
+def step_under_way(events: list[dict[str, Any]]) -> str:
+    """The innermost node holding every node still running: a leaf in a sequence, the parallel of a
+    walk and its watchers."""
+    running: dict[str, bool] = {}
+    for e in events:
+        if "to" in e:
+            running[e["node"]] = e["to"] == "RUNNING"
+    live = [n.split("/") for n, r in running.items() if r]
+    leaves = [p for p in live if not any(len(q) > len(p) and q[:len(p)] == p for q in live)]
+    if not leaves:
+        return ""
+    common = leaves[0]
+    for p in leaves[1:]:
+        k = 0
+        while k < min(len(common), len(p)) and common[k] == p[k]:
+            k += 1
+        common = common[:k]
+    return common[-1] if common else ""
 
 
 def failures(events: list[dict[str, Any]]) -> list[str]:
@@ -232,7 +268,8 @@ def walk_variant(st: Station, seed: int, name: str, over: dict[str, Any], out: P
     return {"seed": seed, "variant": name, "status": status, "failed": failed, "left_arm_enclosed": bool(hung),
             "margin_m": get("/margin_m"), "free_arm_inside": get("/free_arm_inside"),
             "peak_force_px": get("/peak_force_px"), "seen_at_the_top": get("/seen_at_the_top"),
-            "walked_again": _STORAGE.get("/trajectory_2") is not None, "wall_s": round(time.monotonic() - w0, 1)}
+            "walked_again": _STORAGE.get("/trajectory_2") is not None, "let_go": st.let_go,
+            "wall_s": round(time.monotonic() - w0, 1)}
 
 
 def run_seed(robot: str, seed: int, variants: dict[str, dict[str, Any]], jobs: int, out: Path,
@@ -282,6 +319,14 @@ def run_seed(robot: str, seed: int, variants: dict[str, dict[str, Any]], jobs: i
     return results
 
 
+def slipped(let_go: dict[str, Any] | None) -> str:
+    """The pinch let go before the tree released it: the shirt slipped out (its pull beat the pinch's friction)."""
+    if not let_go or let_go["during"] in RELEASES:
+        return ""
+    x, z = let_go["tcp_xz"]
+    return f"(slipped out during {let_go['during']} at x {x:.3f} z {z:.3f}) "
+
+
 def table(results: list[dict[str, Any]], header: bool = True) -> str:
     rows = []
     if header:
@@ -294,7 +339,8 @@ def table(results: list[dict[str, Any]], header: bool = True) -> str:
         rows.append(f"{r['seed']:>4}  {r['variant']:<16} {'yes' if r['status'] == 'SUCCESS' else 'no':<5} "
                     f"{fmt(r.get('margin_m'), '+.1f', 100.0):>6}cm {fmt(r.get('free_arm_inside'), '.2f'):>7} "
                     f"{fmt(r.get('peak_force_px'), '.1f'):>8}  "
-                    f"{'(walked again) ' if r.get('walked_again') else ''}{', '.join(r.get('failed', []))}")
+                    f"{'(walked again) ' if r.get('walked_again') else ''}{slipped(r.get('let_go'))}"
+                    f"{', '.join(r.get('failed', []))}")
     return "\n".join(rows)
 
 
