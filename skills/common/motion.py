@@ -12,6 +12,7 @@ from typing import Any
 
 from py_trees.common import Status
 
+from vtbt.bt.ports import Param
 from vtbt.bt.skill import Skill
 from vtbt.errors import VtbtError
 from vtbt.robot.messages import MotionStatus
@@ -23,6 +24,24 @@ def robot_of(skill: Skill) -> Any:
     if robot is None:
         raise VtbtError(f"skill '{skill.skill_name}' needs a robot: run with --robot or set 'robot:' in the tree")
     return robot
+
+
+def settling_params() -> dict[str, Param]:
+    """Params of a skill whose linear moves carry a held cloth: its pull can hold the arm a few
+    millimetres off a waypoint, rocking, where a strict settle would abort the whole motion."""
+    return {
+        "waypoint_tolerance_m": Param("float", 0.003, "a waypoint the arm has not settled at by waypoint_timeout_s "
+                                      "(the shirt drags or rocks it) counts as reached if the arm stayed within this "
+                                      "for the last second; else the motion aborts", range=(0.001, 0.02)),
+        "waypoint_timeout_s": Param("float", 5.0, "time to settle at a waypoint after the motion (the shirt's pull "
+                                    "can hold the arm 2 cm back and then let it go with a jerk)", range=(0.5, 30.0)),
+    }
+
+
+def settling(p: dict[str, Any]) -> dict[str, float]:
+    """``move_linear``'s settle arguments from those params (none where the skill has none: strict)."""
+    return {k: p[n] for n, k in (("waypoint_tolerance_m", "tolerance_m"), ("waypoint_timeout_s", "settle_timeout_s"))
+            if n in p}
 
 
 class PartSkill(Skill):

@@ -23,7 +23,7 @@ from typing import Any, Iterator
 
 import numpy as np
 
-from skills.common.motion import robot_of
+from skills.common.motion import robot_of, settling, settling_params
 from skills.common.poses import pose
 from skills.common.stepwise import StepwiseSkill
 from vtbt.bt.ports import REQUIRED, Param, Port
@@ -110,12 +110,7 @@ class ForceTrackingEnclose(StepwiseSkill):
                          "so a station may walk a little behind the hanger plane", range=(None, None)),
         "speed_m_s": Param("float", 0.05, "speed between waypoints", range=(0.001, 0.5)),
         "settle_s": Param("float", 0.15, "wait at each waypoint before reading the pad", range=(0.0, None)),
-        "waypoint_tolerance_m": Param("float", 0.003, "a waypoint the arm has not settled at by waypoint_timeout_s "
-                                      "(the shirt drags or rocks it) counts as reached if the arm stayed within this "
-                                      "for the last second (the pad is read where the arm is); else the walk aborts",
-                                      range=(0.001, 0.02)),
-        "waypoint_timeout_s": Param("float", 5.0, "time to settle at a waypoint after the motion (the shirt's pull "
-                                    "can hold the arm 2 cm back and then let it go with a jerk)", range=(0.5, 30.0)),
+        **settling_params(),
         "force_limit_px": Param("float", 10.0, "abort above this mean marker displacement", range=(0.0, None)),
         "explore_m": Param("float", 0.01, "gradient: exploration step", range=(1e-4, 0.1)),
         "damping_px_per_m": Param("float", 50.0, "gradient: damping of the least-squares step", range=(0.0, None)),
@@ -166,10 +161,8 @@ class ForceTrackingEnclose(StepwiseSkill):
     def _go(self, x: np.ndarray) -> Iterator[None]:
         """Move to plane point ``x`` (relative to the grasp), settle, read the pad: self.F. (The dataset
         scan has no waypoint params: a point of D must be where it says, so its moves are strict.)"""
-        settling = {k: self.p[n] for n, k in (("waypoint_tolerance_m", "tolerance_m"),
-                                              ("waypoint_timeout_s", "settle_timeout_s")) if n in self.p}
         yield from self.wait(self.arm.move_linear(pose(self._world(x), self.p["rpy_deg"]), speed_m_s=self.p["speed_m_s"],
-                                                  **settling))
+                                                  **settling(self.p)))
         yield from self.settle(self.p["settle_s"])
         self.F = plane_force(self.pad.read())
         mag = float(np.linalg.norm(self.F))

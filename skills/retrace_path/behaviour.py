@@ -10,7 +10,7 @@ from typing import Iterator
 
 import numpy as np
 
-from skills.common.motion import PartSkill
+from skills.common.motion import PartSkill, settling, settling_params
 from skills.common.poses import pose
 from skills.common.stepwise import StepwiseSkill
 from vtbt.bt.ports import Param, Port
@@ -42,6 +42,7 @@ class RetracePath(StepwiseSkill, PartSkill):
         "rpy_deg": Param("vec3", [0.0, 90.0, 0.0], "tool orientation on the way"),
         "step_m": Param("float", 0.03, "visit the recorded points at least this far apart", range=(0.001, 0.5)),
         "speed_m_s": Param("float", 0.05, "speed between points", range=(0.001, 0.5)),
+        **settling_params(),  # measured on seed 5: lowered back, the shirt held the arm 2.2 mm off a point
         "timeout_s": Param("float", 120.0, "FAILURE if not back by then", range=(0.0, None)),
     }
     inputs = {"trajectory": Port("list", "points reached, world (x, z), first to last")}
@@ -54,7 +55,7 @@ class RetracePath(StepwiseSkill, PartSkill):
             raise VtbtError(f"trajectory must be a list of (x, z) points, got shape {pts.shape}")
         for x, z in back_along(pts, self.p["step_m"]):
             yield from self.wait(self.part.move_linear(pose(np.array([x, self.p["plane_y"], z]), self.p["rpy_deg"]),
-                                                       speed_m_s=self.p["speed_m_s"]))
+                                                       speed_m_s=self.p["speed_m_s"], **settling(self.p)))
 
     def finished(self, ok: bool) -> None:
         self.write("reached", [float(v) for v in self.part.fk()[:3, 3]])
