@@ -194,7 +194,8 @@ class Station:
             monitor.flush()
             if held and not lock.state().locked:  # the pinch let go: by the tree's hand, or the shirt slipped out
                 held = False
-                self.let_go = {"during": step_under_way(monitor.events()), "tcp_xz": self.truth().points["tcp"][[0, 2]].round(3).tolist()}
+                self.let_go = {"during": step_under_way(monitor.events()),
+                               "tcp_xz": self.truth().points["tcp"][[0, 2]].round(3).tolist()}
             if root.status in (Status.SUCCESS, Status.FAILURE) or b.clock.now_s() - t0 > limit_s:
                 break
             if self.tracing and (not self.trace or b.clock.now_s() - self.trace[-1][0] >= 1.0):
@@ -213,14 +214,7 @@ def step_under_way(events: list[dict[str, Any]]) -> str:
             running[e["node"]] = e["to"] == "RUNNING"
     live = [n.split("/") for n, r in running.items() if r]
     leaves = [p for p in live if not any(len(q) > len(p) and q[:len(p)] == p for q in live)]
-    if not leaves:
-        return ""
-    common = leaves[0]
-    for p in leaves[1:]:
-        k = 0
-        while k < min(len(common), len(p)) and common[k] == p[k]:
-            k += 1
-        common = common[:k]
+    common = os.path.commonprefix(leaves)  # element-wise on the paths' parts
     return common[-1] if common else ""
 
 
