@@ -82,14 +82,19 @@ def walk_node(doc: dict) -> dict:
     return walk
 
 
+def skill_nodes(node: Any, skill: str) -> list[dict]:
+    """Every node of a tree document that runs ``skill``, in document order."""
+    if isinstance(node, dict):
+        own = [node] if node.get("skill") == skill else []
+        return own + [w for c in node.values() for w in skill_nodes(c, skill)]
+    if isinstance(node, list):
+        return [w for c in node for w in skill_nodes(c, skill)]
+    return []
+
+
 def walk_nodes(node: Any) -> list[dict]:
     """Every ``force_tracking_enclose`` node of a tree (the walk, and the walk again after a miss)."""
-    if isinstance(node, dict):
-        own = [node] if node.get("skill") == "force_tracking_enclose" else []
-        return own + [w for c in node.values() for w in walk_nodes(c)]
-    if isinstance(node, list):
-        return [w for c in node for w in walk_nodes(c)]
-    return []
+    return skill_nodes(node, "force_tracking_enclose")
 
 
 def tree_walk_params() -> dict[str, Any]:

@@ -45,7 +45,6 @@ ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
 
 TAIL = ("release", "draw_fingers_out", "let_it_settle", "hangs_on_both_arms")
-RELEASES = ("release", "let_go", "open_at_the_edge", "let_go_empty")  # the hanging tree's steps that open the fingers
 
 
 def load_variants(path: str | None, walk_params: set[str], rest: bool = False) -> dict[str, dict[str, Any]]:
@@ -125,7 +124,7 @@ class Station:
     def __init__(self, robot: str, search_z: float | None = None, trace: bool = False,
                  grasp_params: dict[str, dict[str, Any]] | None = None):
         import skills  # noqa: F401 - register the skills
-        from skills.force_tracking_enclose.collect import _grasp_part, skill_node, task_tree
+        from skills.force_tracking_enclose.collect import _grasp_part, skill_node, skill_nodes, task_tree
         from vtbt.backends.mujoco.backend import MujocoBackend
 
         # the tree's own first steps up to the felt grasp (and its blackboard, search line moved), as
@@ -139,6 +138,7 @@ class Station:
         names = [s.get("name") for s in steps]
         self.tail = [steps[names.index(n)] for n in TAIL]
         self.rest = steps[names.index(self.grasp_steps[-1]["name"]) + 1:]  # all the tree does after the grasp
+        self.releases = {n.get("name") for n in skill_nodes(self.doc["root"], "open_gripper")}  # the tree lets go here
         self.backend = MujocoBackend(robot=robot)
         self.tracing = trace
         self.trace: list[tuple[float, np.ndarray, np.ndarray]] = []
@@ -194,7 +194,8 @@ class Station:
             monitor.flush()
             if held and not lock.state().locked:  # the pinch let go: by the tree's hand, or the shirt slipped out
                 held = False
-                self.let_go = {"during": step_under_way(monitor.events()),
+                during = step_under_way(monitor.events())
+                self.let_go = {"during": during, "released": during in self.releases,
                                "tcp_xz": self.truth().points["tcp"][[0, 2]].round(3).tolist()}
             if root.status in (Status.SUCCESS, Status.FAILURE) or b.clock.now_s() - t0 > limit_s:
                 break
@@ -315,7 +316,7 @@ def run_seed(robot: str, seed: int, variants: dict[str, dict[str, Any]], jobs: i
 
 def slipped(let_go: dict[str, Any] | None) -> str:
     """The pinch let go before the tree released it: the shirt slipped out (its pull beat the pinch's friction)."""
-    if not let_go or let_go["during"] in RELEASES:
+    if not let_go or let_go["released"]:
         return ""
     x, z = let_go["tcp_xz"]
     return f"(slipped out during {let_go['during']} at x {x:.3f} z {z:.3f}) "
