@@ -110,7 +110,9 @@ root:
                   max_step_m: 0.02
                   max_shift_m: 0.03        # D's walks are shifted +-3 cm: beyond, the field extrapolates
                   above_px: 3.0            # move the path only to pull less than the demonstration, and only where the
-                                           # field predicts 3 px over it: ~6x its validation RMSE (0.52 px), so its own error does not move it
+                                           # field predicts 3 px over it: ~4x its validation RMSE (0.74 px), so its own error does not move it
+                  rebase: true             # compare shear relative to the grasp's: a pinch that already reads 4.6 px
+                                           # (seed 2; the demonstration's read 0.3) made the tracker pull less all the way
                   timeout_s: 300.0
                 inputs: {x_grasp: "{x_grasp}"}
                 outputs: {peak_force_px: "{peak_force_px}", trajectory: "{trajectory}", forces: "{forces}", x_end: "{x_end}"}
@@ -157,6 +159,7 @@ root:
                       max_step_m: 0.02
                       max_shift_m: 0.03
                       above_px: 3.0
+                      rebase: true
                       timeout_s: 300.0
                     inputs: {x_grasp: "{x_grasp}"}
                     outputs: {peak_force_px: "{peak_force_px_2}", trajectory: "{trajectory_2}", forces: "{forces_2}", x_end: "{x_end}"}
