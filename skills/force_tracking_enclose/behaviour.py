@@ -31,7 +31,7 @@ from vtbt.bt.registry import register_skill
 from vtbt.errors import VtbtError
 from vtbt.robot.interfaces import Arm, TactileSensor
 
-from .demo import demo_grasp, far_end_stretch, load_demo
+from .demo import load_demo
 from .model import ForceTracker
 
 
@@ -80,10 +80,6 @@ class ForceTrackingEnclose(StepwiseSkill):
         "reach": Param("float", 1.0, "the demonstration's path stretched by this along x about the grasp (its shear "
                        "profile kept per waypoint): a walk again that must draw the collar further out than the "
                        "first, where the collar's end lagged the pinch too far to pass the free tip", range=(0.5, 2.0)),
-        "anchor_far_end": Param("bool", False, "stretch the path further (before reach) so that its far end lands at "
-                                "least as far out in the world as the demonstration's did from its own grasp (the "
-                                "demonstration file's record): a shirt hanging further in is grasped further in, "
-                                "but the free tip its collar must pass stays where it is"),
         "affine": Param("bool", False, "Eq. 4 with a full affine M instead of M = I"),
         "min_force_px": Param("float", 0.2, "tracking: Eq. 3 starts once 6 readings exceed this (the paper: 0.2)",
                               range=(0.0, None)),
@@ -128,7 +124,6 @@ class ForceTrackingEnclose(StepwiseSkill):
         "forces": Port("list", "shear proxy measured at each waypoint (px)"),
         "peak_force_px": Port("float", "largest shear proxy seen"),
         "x_end": Port("vec3", "the last waypoint reached (world, m): where the shirt is let go"),
-        "reach": Port("float", "the stretch walked along x about the grasp (reach, times the anchor's)"),
     }
 
     def _parts(self) -> None:
@@ -139,11 +134,8 @@ class ForceTrackingEnclose(StepwiseSkill):
 
     def setup(self, **kwargs: Any) -> None:
         self._parts()
-        self.X_demo, self.F_d = load_demo(self.p["demo"])
-        self.demo_grasp = demo_grasp(self.p["demo"]) if self.p["anchor_far_end"] else None
-        if self.p["anchor_far_end"] and self.demo_grasp is None:
-            raise VtbtError(f"node '{self.name}' (force_tracking_enclose): anchor_far_end needs a demonstration that "
-                            f"records its grasp (vtbt collect tshirt-demo); {self.p['demo']} does not")
+        self.X_d, self.F_d = load_demo(self.p["demo"])
+        self.X_d = self.X_d * np.array([self.p["reach"], 1.0])
         self.field = None
         if self.p["method"] == "tracking":
             if not self.p["field"]:
@@ -160,7 +152,6 @@ class ForceTrackingEnclose(StepwiseSkill):
         self.visited: list[list[float]] = []
         self.forces: list[list[float]] = []
         self.peak = 0.0
-        self.stretch = self.p["reach"]
         super().initialise()
 
     # -- motion helpers ------------------------------------------------------------------------
@@ -188,9 +179,6 @@ class ForceTrackingEnclose(StepwiseSkill):
     # -- the three ways of choosing the next waypoint -------------------------------------------
     def steps(self) -> Iterator[None]:
         self.origin = np.asarray(self.read("x_grasp"), float)
-        if self.demo_grasp is not None:
-            self.stretch *= far_end_stretch(self.X_demo, self.demo_grasp[0], self.origin[0])
-        self.X_d = self.X_demo * np.array([self.stretch, 1.0])
         method = self.p["method"]
         tracker = ForceTracker(self.field, self.X_d, self.F_d, **tracker_options(self.p)) if method == "tracking" else None
         offset = np.asarray(self.p["offset_m"], float) if method != "gradient" else np.zeros(2)
@@ -239,4 +227,3 @@ class ForceTrackingEnclose(StepwiseSkill):
         self.write("trajectory", self.visited)
         self.write("forces", self.forces)
         self.write("peak_force_px", self.peak)
-        self.write("reach", self.stretch)

@@ -52,29 +52,6 @@ def load_path(path: str) -> np.ndarray:
     return resample(pts, step)
 
 
-def demo_grasp(path: str) -> np.ndarray | None:
-    """Where the demonstration's own grasp was (world, m), from the record its file keeps; None for
-    a path file or a record without it."""
-    import json
-
-    f = resolve(path)
-    if f.suffix != ".npz":
-        return None
-    with np.load(f, allow_pickle=False) as z:
-        meta = json.loads(str(z["meta"])) if "meta" in z.files else {}
-    return np.asarray(meta["x_grasp"], float) if "x_grasp" in meta else None
-
-
-def far_end_stretch(X: np.ndarray, demo_grasp_x: float, grasp_x: float) -> float:
-    """The stretch along x about the grasp (>= 1) that lands the path's far end at least as far out
-    in the world as the demonstration's landed from its own grasp. The free tip stays where it is
-    while the shirt's drape, and so the grasp, moves: a grasp further in must pull further."""
-    far = float(X[np.argmax(np.abs(X[:, 0])), 0])
-    if abs(far) < 1e-9:
-        return 1.0
-    return max(1.0, (demo_grasp_x - grasp_x + far) / far)
-
-
 def load_demo(path: str) -> tuple[np.ndarray, np.ndarray]:
     """(X_d, F_d) from a demonstration file, or (X_d, zeros) from a path file."""
     f = resolve(path)

@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from skills.force_tracking_enclose.demo import demo_grasp, far_end_stretch, load_demo, resample
+from skills.force_tracking_enclose.demo import load_demo, resample
 from vtbt.errors import VtbtError
 
 
@@ -24,21 +24,6 @@ def test_shipped_path_loads(tmp_path):
     # the search leaves the grasp about 7 cm right of the free hanger tip; the path reaches past it
     # and rises above the hanger (0.19 m over the search line)
     assert X[:, 0].min() < -0.1 and X[:, 1].max() > 0.19
-
-
-def test_the_shipped_demonstration_records_its_grasp_and_a_grasp_further_in_stretches_its_path():
-    demo = "skills/force_tracking_enclose/data/demo_medium.npz"
-    g = demo_grasp(demo)
-    X, _ = load_demo(demo)
-    assert g is not None and g.shape == (3,)
-    assert demo_grasp("robots/tshirt_hanging/demo_path.yaml") is None  # a taught path was grasped nowhere
-    far = X[:, 0].min()
-    for x in (g[0] + 0.03, g[0] + 0.058):  # grasped further in (right): the far end still lands where the demo's did
-        r = far_end_stretch(X, g[0], x)
-        assert r > 1.0 and x + r * far == pytest.approx(g[0] + far)
-    assert far_end_stretch(X, g[0], g[0]) == 1.0
-    assert far_end_stretch(X, g[0], g[0] - 0.03) == 1.0  # further out: never shortened (the drape sets that part)
-    assert far_end_stretch(np.zeros((3, 2)), g[0], g[0] + 0.03) == 1.0  # no x extent: nothing to stretch
 
 
 def test_recorded_demo_round_trips_and_bad_files_are_named(tmp_path):

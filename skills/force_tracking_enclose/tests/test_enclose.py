@@ -70,7 +70,7 @@ def enclose(method: str, demo: str, **params) -> dict:
     params.setdefault("force_limit_px", 25.0)  # the stiffer strip pulls ~11 px on the nominal path; markers saturate at 30
     return {"skill": "force_tracking_enclose", "params": {"method": method, "demo": demo, **params},
             "inputs": {"x_grasp": "{grasp}"},
-            "outputs": {"trajectory": "{trajectory}", "forces": "{forces}", "peak_force_px": "{peak}", "reach": "{reach}"}}
+            "outputs": {"trajectory": "{trajectory}", "forces": "{forces}", "peak_force_px": "{peak}"}}
 
 
 def test_fixed_walks_the_demonstration_and_feels_the_stretch(tmp_path, vtbt_harness):
@@ -87,39 +87,20 @@ def test_fixed_walks_the_demonstration_and_feels_the_stretch(tmp_path, vtbt_harn
     assert mag[-1] > mag[0] + 2.0 and np.corrcoef(np.arange(len(mag)), mag)[0, 1] > 0.9  # stretch is felt
 
 
-@pytest.mark.parametrize("offset, reach, anchor, stretch", [([0.01, -0.01], 1.0, False, 1.0), ([0.0, 0.0], 1.4, False, 1.4),
-                                                       ([0.0, 0.0], 1.0, True, 1.4), ([0.0, 0.0], 1.1, True, 1.54)])
-def test_fixed_with_an_offset_or_reach_walks_the_moved_path(offset, reach, anchor, stretch, tmp_path, vtbt_harness):
+@pytest.mark.parametrize("offset, reach", [([0.01, -0.01], 1.0), ([0.0, 0.0], 1.4)])
+def test_fixed_with_an_offset_or_reach_walks_the_moved_path(offset, reach, tmp_path, vtbt_harness):
     """How dataset D is collected (the demonstration's path shifted as the tracker would shift it),
-    a walk again that draws the shirt further out (the path stretched along x from the grasp), and
-    a grasp 2 cm further in than the demonstration's: anchored, the path's far end (5 cm out) lands
-    where the demonstration's did, a stretch of 7/5 (and reach on top)."""
-    import json
-
-    from skills.force_tracking_enclose.demo import load_demo
-
+    and a walk again that draws the shirt further out (the path stretched along x from the grasp)."""
     (tmp_path / "path.yaml").write_text(PATH)
-    X_d, _ = load_demo(str(tmp_path / "path.yaml"))
-    demo = str(tmp_path / "path.yaml")
-    if anchor:
-        demo = str(tmp_path / "demo.npz")
-        np.savez(demo, X_d=X_d, F_d=np.zeros_like(X_d),
-                 meta=np.array(json.dumps({"x_grasp": [GRASP[0] - 0.02, GRASP[1], GRASP[2]]})))
-    res = vtbt_harness.run_tree(grasp_then(enclose("fixed", demo, offset_m=offset, reach=reach, anchor_far_end=anchor)),
+    res = vtbt_harness.run_tree(grasp_then(enclose("fixed", str(tmp_path / "path.yaml"), offset_m=offset,
+                                                   reach=reach)),
                                 robot=strip_setup(tmp_path / "s", 2e5), max_time_s=60)
     assert res.status == "SUCCESS", res.reason
+    from skills.force_tracking_enclose.demo import load_demo
+
+    X_d, _ = load_demo(str(tmp_path / "path.yaml"))
     traj = np.array(res.outputs["trajectory"])
-    assert np.abs(traj - (np.array(GRASP)[[0, 2]] + X_d * [stretch, 1.0] + offset)).max() < 0.003
-    assert res.outputs["reach"] == pytest.approx(stretch)
-
-
-def test_anchoring_a_path_that_records_no_grasp_is_refused(tmp_path, vtbt_harness):
-    (tmp_path / "path.yaml").write_text(PATH)
-    from vtbt.errors import VtbtError
-
-    with pytest.raises(VtbtError, match=r"node 'force_tracking_enclose'.*anchor_far_end needs a demonstration.*path.yaml"):
-        vtbt_harness.run_tree(grasp_then(enclose("fixed", str(tmp_path / "path.yaml"), anchor_far_end=True)),
-                              robot=strip_setup(tmp_path / "s", 2e5), max_time_s=60)
+    assert np.abs(traj - (np.array(GRASP)[[0, 2]] + X_d * [reach, 1.0] + offset)).max() < 0.003
 
 
 def test_force_limit_stops_the_arm_and_fails(tmp_path, vtbt_harness):
