@@ -125,8 +125,3 @@ def test_hanging_walks_bench_names_each_failure_and_why_also_those_recovered_fro
     assert "(slipped out during walk at x 0.410 z 0.650)" in walks.table([row], header=False)
     row["let_go"].update(during="release", released=True)
     assert "slipped" not in walks.table([row], header=False)
-    # the tree's own ways of letting go are its open_gripper nodes, read from the tree itself
-    from skills.force_tracking_enclose.collect import skill_nodes, task_tree
-
-    opens = {n["name"] for n in skill_nodes(task_tree()["root"], "open_gripper")}
-    assert {"release", "let_go", "open_at_the_edge", "let_go_empty"} <= opens, opens

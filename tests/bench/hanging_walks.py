@@ -124,7 +124,7 @@ class Station:
     def __init__(self, robot: str, search_z: float | None = None, trace: bool = False,
                  grasp_params: dict[str, dict[str, Any]] | None = None):
         import skills  # noqa: F401 - register the skills
-        from skills.force_tracking_enclose.collect import _grasp_part, skill_node, skill_nodes, task_tree
+        from skills.force_tracking_enclose.collect import _grasp_part, skill_node, task_tree
         from vtbt.backends.mujoco.backend import MujocoBackend
 
         # the tree's own first steps up to the felt grasp (and its blackboard, search line moved), as
@@ -138,7 +138,6 @@ class Station:
         names = [s.get("name") for s in steps]
         self.tail = [steps[names.index(n)] for n in TAIL]
         self.rest = steps[names.index(self.grasp_steps[-1]["name"]) + 1:]  # all the tree does after the grasp
-        self.releases = {n.get("name") for n in skill_nodes(self.doc["root"], "open_gripper")}  # the tree lets go here
         self.backend = MujocoBackend(robot=robot)
         self.tracing = trace
         self.trace: list[tuple[float, np.ndarray, np.ndarray]] = []
@@ -192,10 +191,10 @@ class Station:
         while True:
             bt.tick()
             monitor.flush()
-            if held and not lock.state().locked:  # the pinch let go: by the tree's hand, or the shirt slipped out
+            state = lock.state() if held else None
+            if state is not None and not state.locked:  # the pinch let go: by the tree's hand, or the shirt slipped out
                 held = False
-                during = step_under_way(monitor.events())
-                self.let_go = {"during": during, "released": during in self.releases,
+                self.let_go = {"during": step_under_way(monitor.events()), "released": not state.slipped,
                                "tcp_xz": self.truth().points["tcp"][[0, 2]].round(3).tolist()}
             if root.status in (Status.SUCCESS, Status.FAILURE) or b.clock.now_s() - t0 > limit_s:
                 break

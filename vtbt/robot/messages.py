@@ -149,6 +149,7 @@ class ClothLockState:
     locked: bool
     vertex: int = -1  # cloth vertex held, -1 when none
     pinch_force_n: float = 0.0  # smaller of the two pads' normal forces on the cloth at the last check
+    slipped: bool = False  # the last pinch let go because the cloth outpulled its friction (not opened); cleared when the fingers reopen
 
 
 @dataclass(frozen=True)

@@ -19,8 +19,9 @@ UP = [0.0, 0.0, 0.0]  # tool pointing up: the fingers straddle the hanging strip
 GRASP = [0.72, 0.0, 0.482]  # 1.2 cm above the strip's bottom edge
 
 
-def strip_setup(folder: Path, young: float) -> str:
+def strip_setup(folder: Path, young: float, slip_force_n: float | None = None) -> str:
     folder.mkdir(parents=True, exist_ok=True)
+    slip = "" if slip_force_n is None else f", slip_force_n: {slip_force_n:g}"
     (folder / "scene.xml").write_text(f"""<mujoco model="strip_pull">
   <option timestep="0.002" integrator="discrete" solver="CG" tolerance="1e-6" cone="elliptic" impratio="10"/>
   <worldbody>
@@ -45,7 +46,7 @@ robots:
 parts:
   cloth_lock: {{type: cloth_lock, flex: shirt, pads: [kinova_gen3_2f140/left_pad, kinova_gen3_2f140/right_pad],
                body: kinova_gen3_2f140/left_finger, equality: grasp_lock, min_force_n: 0.1, check_hz: 500,
-               release_gap_m: 0.004}}
+               release_gap_m: 0.004{slip}}}
 """)
     return str(folder)
 

@@ -214,7 +214,7 @@ class MujocoClothLock:
         return float(np.linalg.norm(self.data.geom_xpos[self.pads[0]] - self.data.geom_xpos[self.pads[1]]))
 
     def state(self) -> ClothLockState:
-        return ClothLockState(self.data.time, self.vertex >= 0, self.vertex, self.force)
+        return ClothLockState(self.data.time, self.vertex >= 0, self.vertex, self.force, self.slipped)
 
 
 class MujocoEpisode:
