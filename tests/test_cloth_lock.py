@@ -1,6 +1,6 @@
-"""The simulated pinch (MuJoCo cloth lock): a held cloth that outpulls the pinch's friction slips
-out of the fingers, and the lock's state says so - the hanging bench tells a slip from the tree's
-own release by it."""
+"""The simulated pinch (MuJoCo cloth lock) holds by Coulomb friction: a held cloth that outpulls
+it slips out of the fingers, and the lock's state says so (the hanging bench tells a slip from the
+tree's own release by it); a firmer grip carries more."""
 
 from __future__ import annotations
 
@@ -9,18 +9,22 @@ import pytest
 from skills.force_tracking_enclose.tests.test_enclose import PATH, enclose, grasp_then, strip_setup
 
 
-@pytest.mark.parametrize("slip_force_n", [None, 0.5])
-def test_a_pull_past_the_pinchs_friction_slips_out_and_the_lock_says_so(slip_force_n, tmp_path, vtbt_harness):
-    """The cloth lock lets go when the held cloth outpulls the pinch, and reports that it slipped
-    (the fingers did not open) until they reopen; without a limit the stretched strip stays held."""
+@pytest.mark.parametrize("slip_friction, grip_n, slips", [(None, 10.0, False), (0.4, 10.0, True), (0.4, 40.0, False)])
+def test_a_pull_past_the_pinchs_friction_slips_out_and_the_lock_says_so(slip_friction, grip_n, slips, tmp_path,
+                                                                        vtbt_harness):
+    """The stiff strip pulls ~10 N as the walk stretches it: past 0.4 x 2 x 10 N the pinch lets go
+    and reports that it slipped (the fingers did not open) until they reopen; a 40 N grip holds it,
+    as does a pinch with no friction limit."""
     from vtbt.backends.mujoco.backend import MujocoBackend
     from vtbt.robot.interfaces import ClothLock, Gripper
 
     (tmp_path / "path.yaml").write_text(PATH)
-    b = MujocoBackend(robot=strip_setup(tmp_path / "s", 2e5, slip_force_n) + "/setup.yaml")
-    vtbt_harness.run_tree(grasp_then(enclose("fixed", str(tmp_path / "path.yaml"))), backend=b, max_time_s=60)
+    b = MujocoBackend(robot=strip_setup(tmp_path / "s", 2e5, slip_friction) + "/setup.yaml")
+    tree = grasp_then(enclose("fixed", str(tmp_path / "path.yaml")))
+    tree["root"]["sequence"][3]["params"]["force_n"] = grip_n
+    vtbt_harness.run_tree(tree, backend=b, max_time_s=60)
     state = b.robot.part("cloth_lock", ClothLock).state()
-    if slip_force_n is None:
+    if not slips:
         assert state.locked and not state.slipped, state
         return
     assert not state.locked and state.slipped, state

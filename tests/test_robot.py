@@ -375,3 +375,18 @@ def test_look_at_writes_rgb_and_metric_depth(vtbt_harness):
     # most pixels see the table, 1.2 m below the camera along the optical axis
     assert abs(float(np.median(frame.depth_m)) - 1.2) < 0.005
     assert np.allclose(frame.X_WC[:3, 2], [0, 0, -1], atol=1e-6)  # optical axis looks down
+
+
+def test_a_firmer_regrasp_squeezes_with_its_own_force():
+    """Closing again with more force on what the fingers already hold reaches the new force (the
+    hanging tree grips the shirt at 10 N to search, then at 20 N to carry it)."""
+    from vtbt.robot.config import GripperConfig
+    from vtbt.robot.control import GripperController
+
+    c = GripperController(GripperConfig(joints=["a", "b"], actuators=["a", "b"], max_width_m=0.14))
+    q, dq = np.array([0.0002, 0.0002]), np.zeros(2)  # cloth: the fingers stop 0.4 mm apart
+    for force in (10.0, 20.0):
+        st = c.command(0.0, 0.05, force, True)
+        for _ in range(2000):
+            f = c.step(0.0, 0.002, q, dq)
+        assert st.done and np.allclose(-f, force), (force, f, st.reason)

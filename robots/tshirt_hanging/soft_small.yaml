@@ -14,7 +14,8 @@ parts:
   cloth_lock: {type: cloth_lock, flex: shirt, pads: [kinova_gen3_2f140/left_pad, kinova_gen3_2f140/right_pad],
                body: kinova_gen3_2f140/left_finger,
                equality: [grasp_lock_0, grasp_lock_1, grasp_lock_2, grasp_lock_3, grasp_lock_4, grasp_lock_5], min_force_n: 0.1, check_hz: 500, release_gap_m: 0.004, max_gap_m: 0.015,
-               radius_m: 0.012, slip_force_n: 16.0}
+               radius_m: 0.012, slip_friction: 0.8,
+               fingers: [kinova_gen3_2f140/left_finger, kinova_gen3_2f140/right_finger]}
   episode: {type: episode}
   truth:
     type: truth

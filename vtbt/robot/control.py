@@ -250,10 +250,11 @@ class GripperController:
         if self.status.state == "running":
             self.status.state, self.status.reason = "aborted", "superseded by a new command"
         self.target = float(np.clip(width_m, 0.0, cfg.max_width_m))
+        self.force = float(np.clip(force_n, 0.0, cfg.max_force_n))
         # a grasp aims past closed, so the finger force reaches its ceiling on thin things (cloth) too
+        # (this command's ceiling: aimed by the last one's, a firmer re-grasp stayed at the old force)
         self.aim = -2.0 * self.force / cfg.kp if grasp else self.target
         self.speed = float(np.clip(speed_m_s, 1e-3, cfg.max_speed_m_s))
-        self.force = float(np.clip(force_n, 0.0, cfg.max_force_n))
         self.grasping = grasp
         self.stall_s = self.still_s = 0.0
         self.status = MotionStatus()

@@ -19,9 +19,10 @@ UP = [0.0, 0.0, 0.0]  # tool pointing up: the fingers straddle the hanging strip
 GRASP = [0.72, 0.0, 0.482]  # 1.2 cm above the strip's bottom edge
 
 
-def strip_setup(folder: Path, young: float, slip_force_n: float | None = None) -> str:
+def strip_setup(folder: Path, young: float, slip_friction: float | None = None) -> str:
     folder.mkdir(parents=True, exist_ok=True)
-    slip = "" if slip_force_n is None else f", slip_force_n: {slip_force_n:g}"
+    slip = "" if slip_friction is None else (f", slip_friction: {slip_friction:g},\n               "
+                                             "fingers: [kinova_gen3_2f140/left_finger, kinova_gen3_2f140/right_finger]")
     (folder / "scene.xml").write_text(f"""<mujoco model="strip_pull">
   <option timestep="0.002" integrator="discrete" solver="CG" tolerance="1e-6" cone="elliptic" impratio="10"/>
   <worldbody>

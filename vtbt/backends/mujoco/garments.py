@@ -27,6 +27,7 @@ import numpy as np
 
 
 LOCK_VERTICES = 6  # cloth vertices a pinch can hold (equalities grasp_lock_0..5)
+CLOTH_FRICTION = 0.8  # the shirts' sliding friction: on everything they touch, and so the pinch's (cloth lock)
 
 
 @dataclass(frozen=True)
@@ -190,7 +191,7 @@ def scene_xml(shirt: TShirt, hanger: Hanger = Hanger()) -> str:
     <camera name="front" pos="{cx - 0.1} -1.1 0.6" xyaxes="1 0 0 0 0.1 1" fovy="42.66"/>
     <flexcomp name="shirt" type="direct" dim="2" point="{pts}" element="{tris}" radius="0.002" mass="{shirt.mass_kg}" rgba="{rgba}">
       <!-- priority: the cloth's stiffer contact wins over the soft gel's, else a 10 N pinch pushes the pads through a 3 cm triangle -->
-      <contact priority="1" condim="4" friction="0.8 0.01 0.001" selfcollide="{shirt.self_collide}" solref="0.004 1"/>
+      <contact priority="1" condim="4" friction="{CLOTH_FRICTION} 0.01 0.001" selfcollide="{shirt.self_collide}" solref="0.004 1"/>
       <elasticity young="{shirt.young_pa:g}" poisson="0.3" thickness="{shirt.thickness_m:g}" elastic2d="both" damping="{shirt.damping:g}"/>
     </flexcomp>
   </worldbody>
@@ -233,7 +234,8 @@ parts:
   cloth_lock: {{type: cloth_lock, flex: shirt, pads: [kinova_gen3_2f140/left_pad, kinova_gen3_2f140/right_pad],
                body: kinova_gen3_2f140/left_finger,
                equality: [{", ".join(f"grasp_lock_{k}" for k in range(LOCK_VERTICES))}], min_force_n: 0.1, check_hz: 500, release_gap_m: 0.004, max_gap_m: 0.015,
-               radius_m: 0.012, slip_force_n: 16.0}}
+               radius_m: 0.012, slip_friction: {CLOTH_FRICTION},
+               fingers: [kinova_gen3_2f140/left_finger, kinova_gen3_2f140/right_finger]}}
   episode: {{type: episode}}
   truth:
     type: truth

@@ -78,8 +78,10 @@ class MujocoClothLock:
     ``check_hz`` (100): how often the pads' contacts are examined, ``release_gap_m`` (unset): if
     given, a held lock lets go only once the pads are this much further apart than when it engaged
     (the gripper opened), so a cloth whose contacts flicker under load is not dropped;
-    ``slip_force_n`` (unset): the pinch's friction limit - a held cloth pulling harder than this
-    along the pads' faces slips out of the fingers (the lock lets go), as an overloaded grasp does; ``max_gap_m`` (unset):
+    ``slip_friction`` (unset: the pinch holds any pull) with ``fingers`` (the two finger actuators):
+    the pinch holds by Coulomb friction - a held cloth pulling along the pads' faces harder than
+    this coefficient times the fingers' squeeze on both faces (2 x the grip force) slips out of the
+    fingers (the lock lets go), so a firmer grip carries more; ``max_gap_m`` (unset):
     no pinch while the pads' centres are further apart than this (open fingers inside a garment
     touch both its layers); ``solref``/``solimp`` (two timesteps, critically damped; 0.99 0.999
     0.001): the equalities' softness, set here because MuJoCo's default connect is soft in
@@ -118,12 +120,17 @@ class MujocoClothLock:
         self.min_force_n = float(settings.get("min_force_n", 1.0))
         gap = settings.get("release_gap_m")
         self.release_gap_m = None if gap is None else float(gap)
-        slip = settings.get("slip_force_n")
-        self.slip_force_n = None if slip is None else float(slip)
+        mu = settings.get("slip_friction")
+        self.slip_friction = None if mu is None else float(mu)
+        if mu is not None:
+            fingers = list(settings.get("fingers", []))
+            if len(fingers) != 2:
+                raise VtbtError(f"cloth_lock part '{name}': 'slip_friction' needs 'fingers:', the two finger actuators")
+            self.fingers = [_id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, f, "actuator", name) for f in fingers]
         wide = settings.get("max_gap_m")
         self.max_gap_m = None if wide is None else float(wide)
         self.slipped = False
-        self.gap_at_lock = 0.0
+        self.gap_at_lock = self.grip_peak = 0.0
         self.every = max(1, round(1.0 / (float(settings.get("check_hz", 100.0)) * m.opt.timestep)))
         self.v0 = m.flex_vertadr[self.flex]
         self.vert_body = m.flex_vertbodyid[self.v0: self.v0 + m.flex_vertnum[self.flex]]
@@ -134,11 +141,8 @@ class MujocoClothLock:
         self.vertex, self.force, self.n = -1, 0.0, 0
         self.slipped = False
 
-    def carried_n(self) -> float:
-        """The pull the held patch puts on the finger along the pads' faces (N): the load the
-        pinch's friction must bear. The equalities' force across the pads is left out - there they
-        also take up part of the squeeze (measured: ~9.7 N of a 10 N grip), which friction does not
-        have to hold."""
+    def _held(self) -> tuple[np.ndarray, np.ndarray]:
+        """(force the equalities put on the finger, world; unit vector across the pads)."""
         d = self.data
         rows = d.efc_type[:d.nefc] == mujoco.mjtConstraint.mjCNSTR_EQUALITY
         total = np.zeros(3)
@@ -148,17 +152,37 @@ class MujocoClothLock:
                 if f.size == 3:
                     total += f
         across = d.geom_xpos[self.pads[1]] - d.geom_xpos[self.pads[0]]
-        n = across / max(float(np.linalg.norm(across)), 1e-9)
+        return total, across / max(float(np.linalg.norm(across)), 1e-9)
+
+    def carried_n(self, on_pads: np.ndarray) -> float:
+        """The pull the held cloth puts on the fingers along the pads' faces (N): the load the
+        pinch's friction must bear: what the equalities and the pads' contacts (``on_pads``) bear
+        together, since the equalities also hold the held vertices against the pads' own contact
+        forces on them. Across the pads they take up part of the squeeze: left out."""
+        total, n = self._held()
+        total = total + on_pads
         return float(np.linalg.norm(total - (total @ n) * n))
+
+    def grip_n(self) -> float:
+        """The fingers' closing force (N, the mean of the two; 0 while they open): the pinch's
+        normal force on each face of the cloth."""
+        return max(0.0, -float(np.mean(self.data.actuator_force[self.fingers])))
 
     def pinch(self) -> tuple[float, np.ndarray | None]:
         """(smaller pad normal force on this flex, mean contact point) over the current contacts."""
+        normals, _, p = self._pad_contacts()
+        return min(normals), p
+
+    def _pad_contacts(self) -> tuple[list[float], np.ndarray, np.ndarray | None]:
+        """(each pad's normal force on this flex, the force the flex puts on the pads (world),
+        mean contact point) over the current contacts."""
         m, d = self.model, self.data
-        force = [0.0, 0.0]
+        normals = [0.0, 0.0]
+        on_pads = np.zeros(3)
         pts: list[np.ndarray] = []
         f6 = np.zeros(6)
         if d.ncon == 0:
-            return 0.0, None
+            return normals, on_pads, None
         con = d.contact  # judged 500 times a second: the contacts are sifted as arrays, in their order
         geom, pos = con.geom, con.pos
         on_flex = np.flatnonzero((con.flex == self.flex).any(axis=1))
@@ -166,9 +190,11 @@ class MujocoClothLock:
             for k, pad in enumerate(self.pads):
                 if geom[i, 0] == pad or geom[i, 1] == pad:
                     mujoco.mj_contactForce(m, d, int(i), f6)
-                    force[k] += abs(f6[0])
+                    normals[k] += abs(f6[0])
+                    fw = con.frame[i].reshape(3, 3).T @ f6[:3]  # on geom2
+                    on_pads += fw if geom[i, 1] == pad else -fw
                     pts.append(pos[i].copy())
-        return min(force), (np.mean(pts, axis=0) if pts else None)
+        return normals, on_pads, (np.mean(pts, axis=0) if pts else None)
 
     def after_step(self, t: float) -> None:
         """Judged on the step's solved contact forces (the backend calls it after ``mj_step2``)."""
@@ -176,13 +202,20 @@ class MujocoClothLock:
         if self.n % self.every:
             return
         d = self.data
-        self.force, p = self.pinch()
+        pads, on_pads, p = self._pad_contacts()
+        self.force = min(pads)
         if self.vertex >= 0:
             if self.release_gap_m is not None:  # released when the fingers open, not on a contact flicker
                 opened = self._pad_gap() > self.gap_at_lock + self.release_gap_m
             else:
                 opened = self.force <= 0.0  # a pad left the cloth: the gripper opened
-            slipped = self.slip_force_n is not None and self.carried_n() > self.slip_force_n
+            slipped = False
+            if self.slip_friction is not None:
+                grip = self.grip_n()
+                self.grip_peak = max(self.grip_peak, grip)
+                # fingers loosened to under half their grip are opening: the gap judges that release
+                slipped = (not opened and grip >= 0.5 * self.grip_peak
+                           and self.carried_n(on_pads) > self.slip_friction * 2.0 * grip)
             if opened or slipped:
                 d.eq_active[self.eqs] = 0
                 self.vertex = -1
@@ -209,6 +242,7 @@ class MujocoClothLock:
             d.eq_active[e] = 1
         self.vertex = held[0]
         self.gap_at_lock = self._pad_gap()
+        self.grip_peak = 0.0
 
     def _pad_gap(self) -> float:
         return float(np.linalg.norm(self.data.geom_xpos[self.pads[0]] - self.data.geom_xpos[self.pads[1]]))
