@@ -20,9 +20,7 @@ def test_a_pull_past_the_pinchs_friction_slips_out_and_the_lock_says_so(slip_fri
 
     (tmp_path / "path.yaml").write_text(PATH)
     b = MujocoBackend(robot=strip_setup(tmp_path / "s", 2e5, slip_friction) + "/setup.yaml")
-    tree = grasp_then(enclose("fixed", str(tmp_path / "path.yaml")))
-    tree["root"]["sequence"][3]["params"]["force_n"] = grip_n
-    vtbt_harness.run_tree(tree, backend=b, max_time_s=60)
+    vtbt_harness.run_tree(grasp_then(enclose("fixed", str(tmp_path / "path.yaml")), grip_n), backend=b, max_time_s=60)
     state = b.robot.part("cloth_lock", ClothLock).state()
     if not slips:
         assert state.locked and not state.slipped, state

@@ -52,15 +52,15 @@ parts:
     return str(folder)
 
 
-def grasp_then(step: dict) -> dict:
-    """A tree: come in from below-left, pinch the strip's bottom, then ``step``."""
+def grasp_then(step: dict, grip_n: float = 10.0) -> dict:
+    """A tree: come in from below-left, pinch the strip's bottom with ``grip_n``, then ``step``."""
     return {"tree": "strip", "blackboard": {"grasp": GRASP, "up": UP}, "root": {"sequence": [
         {"skill": "move_to_pose", "inputs": {"position": [0.60, -0.15, 0.30], "rpy_deg": UP}},
         {"skill": "move_to_pose", "params": {"linear": True},
          "inputs": {"position": "{grasp}", "rpy_deg": UP, "offset": [-0.06, 0, 0]}},
         {"skill": "move_to_pose", "params": {"linear": True, "speed_m_s": 0.05},
          "inputs": {"position": "{grasp}", "rpy_deg": UP}},
-        {"skill": "close_gripper", "params": {"force_n": 10.0, "expect_object": False}},
+        {"skill": "close_gripper", "params": {"force_n": grip_n, "expect_object": False}},
         {"skill": "cloth_held", "params": {"pads": ["left_pad", "right_pad"], "locks": ["cloth_lock"],
                                            "hold_s": 0.2}},
         step]}}
