@@ -20,6 +20,7 @@ import numpy as np
 
 from ...errors import VtbtError
 from ...robot.messages import ClothLockState, LatchState, TruthFrame
+from .forces import connect_force, contact_force_on
 
 
 def _id(model: mujoco.MjModel, kind: mujoco.mjtObj, name: str, what: str, part: str) -> int:
@@ -144,15 +145,8 @@ class MujocoClothLock:
     def _held(self) -> tuple[np.ndarray, np.ndarray]:
         """(force the equalities put on the finger, world; unit vector across the pads)."""
         d = self.data
-        rows = d.efc_type[:d.nefc] == mujoco.mjtConstraint.mjCNSTR_EQUALITY
-        total = np.zeros(3)
-        for e in self.eqs:
-            if d.eq_active[e]:
-                f = d.efc_force[:d.nefc][rows & (d.efc_id[:d.nefc] == e)]
-                if f.size == 3:
-                    total += f
         across = d.geom_xpos[self.pads[1]] - d.geom_xpos[self.pads[0]]
-        return total, across / max(float(np.linalg.norm(across)), 1e-9)
+        return connect_force(d, self.eqs), across / max(float(np.linalg.norm(across)), 1e-9)
 
     def carried_n(self, on_pads: np.ndarray) -> float:
         """The pull the held cloth puts on the fingers along the pads' faces (N): the load the
@@ -180,7 +174,6 @@ class MujocoClothLock:
         normals = [0.0, 0.0]
         on_pads = np.zeros(3)
         pts: list[np.ndarray] = []
-        f6 = np.zeros(6)
         if d.ncon == 0:
             return normals, on_pads, None
         con = d.contact  # judged 500 times a second: the contacts are sifted as arrays, in their order
@@ -189,10 +182,9 @@ class MujocoClothLock:
         for i in on_flex[np.isin(geom[on_flex], self.pads).any(axis=1)]:
             for k, pad in enumerate(self.pads):
                 if geom[i, 0] == pad or geom[i, 1] == pad:
-                    mujoco.mj_contactForce(m, d, int(i), f6)
-                    normals[k] += abs(f6[0])
-                    fw = con.frame[i].reshape(3, 3).T @ f6[:3]  # on geom2
-                    on_pads += fw if geom[i, 1] == pad else -fw
+                    fn, fw = contact_force_on(m, d, i, pad)
+                    normals[k] += fn
+                    on_pads += fw
                     pts.append(pos[i].copy())
         return normals, on_pads, (np.mean(pts, axis=0) if pts else None)
 

@@ -15,6 +15,7 @@ import numpy as np
 
 from ...errors import VtbtError
 from ...robot.messages import TactileFrame, TouchArray
+from .forces import connect_force, contact_force_on
 from .gelsight import GelConfig, GelSightModel
 from .gl import renderer
 
@@ -78,16 +79,14 @@ class MujocoTactile:
         total = np.zeros(3)
         pressed = 0.0
         cloth = False
-        f6 = np.zeros(6)
         for i in range(d.ncon):
             c = d.contact[i]
             if c.geom[0] != self.pad and c.geom[1] != self.pad:
                 continue
-            mujoco.mj_contactForce(m, d, i, f6)
-            fw = c.frame.reshape(3, 3).T @ f6[:3]  # on geom2, world frame
-            total += fw if c.geom[1] == self.pad else -fw
+            fn, fw = contact_force_on(m, d, i, self.pad)
+            total += fw
             if abs(float((c.pos - face) @ R[:, 2])) <= FACE_TOL_M:
-                pressed += abs(float(f6[0]))
+                pressed += fn
             cloth = cloth or bool(c.flex[0] >= 0 or c.flex[1] >= 0)
         held = self._held_force()
         total += held
@@ -98,19 +97,12 @@ class MujocoTactile:
     def _held_force(self) -> np.ndarray:
         """Force (world) that active connect equalities hanging on this pad's finger put on it: a
         simulated cloth grasp lock stands in for the pinch (its friction and the part of the
-        squeeze it takes up), so the gel feels it. MuJoCo applies a connect's ``efc_force`` to
-        body1 as it is and to body2 negated."""
+        squeeze it takes up), so the gel feels it."""
         m, d = self.model, self.data
         if not m.neq:
             return np.zeros(3)
-        out = np.zeros(3)
         body = m.geom_bodyid[self.pad]
-        rows = d.efc_type[:d.nefc] == mujoco.mjtConstraint.mjCNSTR_EQUALITY
-        for e in np.flatnonzero((m.eq_obj1id == body) & (m.eq_type == mujoco.mjtEq.mjEQ_CONNECT) & (d.eq_active != 0)):
-            f = d.efc_force[:d.nefc][rows & (d.efc_id[:d.nefc] == e)]
-            if f.size == 3:
-                out += f  # on body1, the finger
-        return out
+        return connect_force(d, np.flatnonzero((m.eq_obj1id == body) & (m.eq_type == mujoco.mjtEq.mjEQ_CONNECT)))
 
     def surface(self) -> np.ndarray:
         """Distance (m) of whatever faces the gel, from the gel surface, per pixel."""
