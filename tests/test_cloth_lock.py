@@ -29,3 +29,24 @@ def test_a_pull_past_the_pinchs_friction_slips_out_and_the_lock_says_so(slip_fri
     b.run_until(b.robot.part("gripper", Gripper).open())
     b.advance(0.1)
     assert not b.robot.part("cloth_lock", ClothLock).state().slipped
+
+
+@pytest.mark.parametrize("slip_friction, slips", [(None, False), (0.4, True)])
+def test_a_watch_beside_the_walk_stops_it_when_the_cloth_slips_out(slip_friction, slips, tmp_path, vtbt_harness):
+    """``cloth_held`` with ``watch`` in parallel with the walk: a strip that slips out of the pinch
+    fails the walk then, saying so, instead of the walk going on empty; a strip that holds lets the
+    walk finish."""
+    from vtbt.backends.mujoco.backend import MujocoBackend
+
+    (tmp_path / "path.yaml").write_text(PATH)
+    b = MujocoBackend(robot=strip_setup(tmp_path / "s", 2e5, slip_friction) + "/setup.yaml")
+    watch = {"skill": "cloth_held", "params": {"pads": ["left_pad", "right_pad"], "locks": ["cloth_lock"],
+                                               "hold_s": 0.1, "watch": True}}
+    walk = enclose("fixed", str(tmp_path / "path.yaml"))
+    res = vtbt_harness.run_tree(grasp_then({"parallel": [walk, watch], "success": "one"}), backend=b, max_time_s=60)
+    walked = len(res.outputs["trajectory"])  # points of the path walked: all 10 of its 8.6 cm when held
+    if not slips:
+        assert res.status == "SUCCESS" and walked == 10, (res.reason, walked)
+        return
+    assert res.status == "FAILURE" and "slipped out of the pinch" in res.reason, res.reason
+    assert walked < 10  # stopped before the walk's end

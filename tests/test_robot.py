@@ -221,8 +221,8 @@ def test_a_linear_move_held_short_by_a_load_is_reached_only_within_its_tolerance
 
 
 def _pushed_move(push, **move_kwargs):
-    """A 3 cm move up while ``push(t)`` (N, world, on the gripper; t from the command) acts: the
-    motion's status, its duration and the tool's distance from the goal at every step."""
+    """A 3 cm move up while ``push(t)`` (N, or N and N m, world, on the gripper; t from the command)
+    acts: the motion's status, its duration and the tool's distance from the goal at every step."""
     b = MujocoBackend(robot=WALL)
     b.start(0)
     arm = _arms(b)[0]
@@ -233,7 +233,8 @@ def _pushed_move(push, **move_kwargs):
     st = arm.move_linear(goal, speed_m_s=0.05, **move_kwargs)
     off = []
     for _ in range(6000):
-        b.data.xfrc_applied[body, :3] = push(b.data.time - t0, st.info["duration_s"])
+        w = push(b.data.time - t0, st.info["duration_s"])
+        b.data.xfrc_applied[body, :len(w)] = w
         b.step()
         off.append((b.data.time - t0, float(np.linalg.norm(goal[:3, 3] - arm.fk()[:3, 3]))))
         if st.done:
@@ -253,6 +254,18 @@ def test_a_linear_move_rocked_by_a_load_is_reached_if_it_stays_within_its_tolera
     """A 2 Hz push on the gripper keeps the tool moving about the goal (as a swinging shirt does):
     never still, it cannot settle strictly; kept within the tolerance for a second, it is reached."""
     st, _ = _pushed_move(lambda t, _: [amplitude_n * np.sin(2 * np.pi * 2.0 * t), 0.0, 0.0], tolerance_m=tolerance)
+    _reached_or_not(st, reached, "reached pose within tolerance")
+
+
+@pytest.mark.parametrize("tolerance_deg,reached", [(None, False), (4.0, True)])
+def test_a_linear_move_turned_by_a_load_is_reached_only_within_its_rotational_tolerance(tolerance_deg, reached):
+    """A steady torque on the gripper (a stiff shirt pulling on the pinch off the tool's axis) turns
+    the tool 2-3 deg: outside the default 1 deg band that aborts, within a 4 deg tolerance it is reached."""
+    extra = {} if tolerance_deg is None else {"tolerance_rad": np.radians(tolerance_deg)}
+    st, off = _pushed_move(lambda t, _: [0.0, 0.0, 0.0, 3.5, 0.0, 0.0], tolerance_m=0.005, **extra)
+    turned_deg = float(st.reason.split(" mm, ")[1].split(" deg")[0])
+    assert off[-1][1] < 0.005  # the position settled: only the rotation decides
+    assert 1.5 < turned_deg < 4.0, st.reason
     _reached_or_not(st, reached, "reached pose within tolerance")
 
 

@@ -8,6 +8,7 @@ higher-priority branch, Ctrl-C) stops the part.
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 from py_trees.common import Status
@@ -33,6 +34,8 @@ def settling_params() -> dict[str, Param]:
         "waypoint_tolerance_m": Param("float", 0.003, "a waypoint the arm has not settled at by waypoint_timeout_s "
                                       "(the shirt drags or rocks it) counts as reached if the arm stayed within this "
                                       "for the last second; else the motion aborts", range=(0.001, 0.02)),
+        "waypoint_tolerance_deg": Param("float", 1.0, "... and within this of the waypoint's orientation (a stiff "
+                                        "shirt's pull also turns the tool)", range=(0.5, 10.0)),
         "waypoint_timeout_s": Param("float", 5.0, "time to settle at a waypoint after the motion (the shirt's pull "
                                     "can hold the arm 2 cm back and then let it go with a jerk)", range=(0.5, 30.0)),
     }
@@ -40,8 +43,11 @@ def settling_params() -> dict[str, Param]:
 
 def settling(p: dict[str, Any]) -> dict[str, float]:
     """``move_linear``'s settle arguments from those params (none where the skill has none: strict)."""
-    return {k: p[n] for n, k in (("waypoint_tolerance_m", "tolerance_m"), ("waypoint_timeout_s", "settle_timeout_s"))
-            if n in p}
+    out = {k: p[n] for n, k in (("waypoint_tolerance_m", "tolerance_m"), ("waypoint_timeout_s", "settle_timeout_s"))
+           if n in p}
+    if "waypoint_tolerance_deg" in p:
+        out["tolerance_rad"] = math.radians(p["waypoint_tolerance_deg"])
+    return out
 
 
 class PartSkill(Skill):

@@ -14,7 +14,7 @@ import pinocchio as pin
 
 from .config import ArmConfig, GripperConfig
 from .kinematics import Kinematics, pose_error
-from .messages import ImpedanceHold, JointMove, LinearMove, MotionStatus, Stop, StreamTarget
+from .messages import LINEAR_SETTLE_RAD, ImpedanceHold, JointMove, LinearMove, MotionStatus, Stop, StreamTarget
 from .trajectory import JointTrajectory, Limits, PathTiming
 
 
@@ -83,7 +83,7 @@ class ArmController:
             v = np.array([cmd.speed_m_s, cmd.speed_rad_s])
             self.timing = PathTiming(length, v, 4 * v, 40 * v)
             self.mode = "linear"
-            self.tolerance_m, self.settle_timeout_s = cmd.tolerance_m, cmd.settle_timeout_s
+            self.tolerance_m, self.settle_timeout_s, self.tolerance_rad = cmd.tolerance_m, cmd.settle_timeout_s, cmd.tolerance_rad
             self.in_band_since: float | None = None
             status.info["duration_s"] = self.timing.duration
         elif isinstance(cmd, ImpedanceHold):
@@ -190,18 +190,19 @@ class ArmController:
             tau = J.T @ wrench + N @ (cfg.nullspace_kp * (self.q_start - q) - 0.1 * cfg.kd * dq) - 0.05 * cfg.kd * dq
             if self.mode == "linear" and te >= self.timing.duration:
                 pe, re = float(np.linalg.norm(e[:3])), float(np.linalg.norm(e[3:]))
-                if pe < 1e-3 and re < np.radians(1.0) and float(np.linalg.norm(v[:3])) < 0.005:
+                if pe < 1e-3 and re < LINEAR_SETTLE_RAD and float(np.linalg.norm(v[:3])) < 0.005:
                     self._finish(q, f"reached pose (error {pe * 1e3:.2f} mm, {np.degrees(re):.2f} deg)")
                 else:  # a load that drags or rocks the tool: kept inside a tolerance for a second will do
                     tol = self.tolerance_m
-                    if tol is None or pe >= tol or re >= np.radians(1.0):
+                    if tol is None or pe >= tol or re >= self.tolerance_rad:
                         self.in_band_since = None
                     elif self.in_band_since is None:
                         self.in_band_since = te
                     if te > self.timing.duration + self.settle_timeout_s:
                         if self.in_band_since is not None and te - self.in_band_since >= 1.0:
                             self._finish(q, f"reached pose within tolerance ({pe * 1e3:.2f} mm, {np.degrees(re):.2f} deg; "
-                                            f"within {tol * 1e3:.1f} mm for {te - self.in_band_since:.1f} s)")
+                                            f"within {tol * 1e3:.1f} mm, {np.degrees(self.tolerance_rad):.1f} deg "
+                                            f"for {te - self.in_band_since:.1f} s)")
                         else:
                             speed = float(np.linalg.norm(v[:3]))
                             self._halt(q, f"did not settle at the pose: error {pe * 1e3:.1f} mm, {np.degrees(re):.1f} deg, "

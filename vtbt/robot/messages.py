@@ -77,20 +77,22 @@ class JointMove:
 
 
 LINEAR_SETTLE_TIMEOUT_S = 3.0  # a linear move's default time to settle after its timed motion
+LINEAR_SETTLE_RAD = float(np.radians(1.0))  # 1 deg: the rotational band of a settle, strict or within a tolerance
 
 
 @dataclass(frozen=True)
 class LinearMove:
     """The arm has ``settle_timeout_s`` after the timed motion to settle within 1 mm, 1 deg, else
     the move aborts. ``tolerance_m``: a pose it has not settled at by then (a load drags or rocks the
-    tool, e.g. a held shirt) counts as reached if it stayed within this for the last second; None:
-    strict."""
+    tool, e.g. a held shirt) counts as reached if it stayed within this and ``tolerance_rad`` for the
+    last second; None: strict."""
 
     X_WT_goal: np.ndarray
     speed_m_s: float = 0.1
     speed_rad_s: float = 0.5
     tolerance_m: float | None = None
     settle_timeout_s: float = LINEAR_SETTLE_TIMEOUT_S
+    tolerance_rad: float = LINEAR_SETTLE_RAD
 
 
 @dataclass(frozen=True)

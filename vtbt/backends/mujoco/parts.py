@@ -11,7 +11,7 @@ import numpy as np
 from ...robot.config import ArmConfig, CameraConfig, GripperConfig
 from ...robot.control import ArmController, GripperController
 from ...robot.kinematics import IKResult, Kinematics
-from ...robot.messages import (LINEAR_SETTLE_TIMEOUT_S, ArmState, CameraFrame, GripperState, ImpedanceHold, JointMove,
+from ...robot.messages import (LINEAR_SETTLE_RAD, LINEAR_SETTLE_TIMEOUT_S, ArmState, CameraFrame, GripperState, ImpedanceHold, JointMove,
                                LinearMove, MotionStatus, Stop, StreamTarget)
 from ...errors import VtbtError
 from .gl import renderer
@@ -88,11 +88,12 @@ class MujocoArm:
         return self.ctrl.command(JointMove(np.asarray(q_goal, float), speed_scale), self.data.time, self.q())
 
     def move_linear(self, X_WT: np.ndarray, speed_m_s: float | None = None, speed_rad_s: float | None = None,
-                    tolerance_m: float | None = None, settle_timeout_s: float = LINEAR_SETTLE_TIMEOUT_S) -> MotionStatus:
+                    tolerance_m: float | None = None, settle_timeout_s: float = LINEAR_SETTLE_TIMEOUT_S,
+                    tolerance_rad: float = LINEAR_SETTLE_RAD) -> MotionStatus:
         cmd = LinearMove(np.asarray(X_WT, float), speed_m_s or self.cfg.linear_speed_m_s,
-                         speed_rad_s or self.cfg.angular_speed_rad_s, tolerance_m, settle_timeout_s)
+                         speed_rad_s or self.cfg.angular_speed_rad_s, tolerance_m, settle_timeout_s, tolerance_rad)
         _emit(self, "move_linear", X_WT=cmd.X_WT_goal, speed_m_s=cmd.speed_m_s, speed_rad_s=cmd.speed_rad_s,
-              tolerance_m=tolerance_m, settle_timeout_s=settle_timeout_s)
+              tolerance_m=tolerance_m, settle_timeout_s=settle_timeout_s, tolerance_rad=tolerance_rad)
         return self.ctrl.command(cmd, self.data.time, self.q())
 
     def impedance(self, X_WT: np.ndarray, stiffness: tuple[float, float] | None = None) -> MotionStatus:
