@@ -220,12 +220,13 @@ def test_a_linear_move_held_short_by_a_load_is_reached_only_within_its_tolerance
     assert arm.state().fault == "" if reached else arm.state().fault.startswith("did not settle")
 
 
-def _pushed_move(push, **move_kwargs):
+def _pushed_move(push, settle: tuple[float, float] = (20.0, 2.0), **move_kwargs):
     """A 3 cm move up while ``push(t)`` (N, or N and N m, world, on the gripper; t from the command)
     acts: the motion's status, its duration and the tool's distance from the goal at every step."""
     b = MujocoBackend(robot=WALL)
     b.start(0)
     arm = _arms(b)[0]
+    arm.ctrl.cfg.settle_force_n, arm.ctrl.cfg.settle_torque_n_m = settle
     body = mujoco.mj_name2id(b.model, mujoco.mjtObj.mjOBJ_BODY, "kinova_gen3_2f85/gripper_base")
     goal = arm.fk()
     goal[2, 3] += 0.03
@@ -267,6 +268,16 @@ def test_a_linear_move_turned_by_a_load_is_reached_only_within_its_rotational_to
     assert off[-1][1] < 0.005  # the position settled: only the rotation decides
     assert 1.5 < turned_deg < 4.0, st.reason
     _reached_or_not(st, reached, "reached pose within tolerance")
+
+
+@pytest.mark.parametrize("settle,reached", [((20.0, 2.0), False), ((40.0, 4.0), True)])
+def test_a_linear_move_overcomes_a_steady_pull_up_to_its_settle_force(settle, reached):
+    """A steady 26 N pull down on the gripper (a stiff shirt caught on the hanger): the settle's
+    integral, bounded at the default 20 N and 2 N m, leaves the tool held ~1 cm short and the move
+    aborts; bounded at 40 N and 4 N m it brings the tool to the goal."""
+    st, off = _pushed_move(lambda t, _: [0.0, 0.0, -26.0], settle=settle)
+    assert (off[-1][1] < 1e-3) == reached, (off[-1], st.reason)
+    _reached_or_not(st, reached, "reached pose (")
 
 
 @pytest.mark.parametrize("settle_timeout_s,reached", [(3.0, False), (5.0, True)])

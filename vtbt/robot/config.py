@@ -41,6 +41,8 @@ class ArmConfig:
     rotational_stiffness: float = 30.0  # N m/rad
     damping_ratio: float = 1.0
     nullspace_kp: float = 5.0
+    settle_force_n: float = 20.0  # bound of the integral a linear move settles with (a load's pull it overcomes)
+    settle_torque_n_m: float = 2.0  # ... and of its torque
     wrench_limit_n: float = 60.0  # the guard in the control loop stops the arm above this
     velocity_guard: float = 1.25  # stop if any |dq| exceeds this multiple of its limit
     watchdog_s: float = 0.2  # streamed targets older than this stop the arm
@@ -207,7 +209,8 @@ def _parse_part(r: _Reader, name: str, p: Any, mark: Mark) -> Any:
         r.known(lim, {"velocity", "acceleration", "jerk", "effort"}, "limits")
         r.known(gains, {"kp", "kd"}, "gains")
         imp = r.get(p, "impedance", LMap, yamlsrc.new_map(r.path))
-        r.known(imp, {"translational", "rotational", "damping_ratio", "nullspace_kp"}, "impedance")
+        r.known(imp, {"translational", "rotational", "damping_ratio", "nullspace_kp", "settle_force_n", "settle_torque_n_m"},
+                "impedance")
         vals = dict(velocity=r.vector(lim, "velocity", n), acceleration=r.vector(lim, "acceleration", n),
                     jerk=r.vector(lim, "jerk", n), effort=r.vector(lim, "effort", n),
                     kp=r.vector(gains, "kp", n), kd=r.vector(gains, "kd", n))
@@ -220,6 +223,8 @@ def _parse_part(r: _Reader, name: str, p: Any, mark: Mark) -> Any:
             rotational_stiffness=float(r.get(imp, "rotational", (int, float), 30.0)),
             damping_ratio=float(r.get(imp, "damping_ratio", (int, float), 1.0)),
             nullspace_kp=float(r.get(imp, "nullspace_kp", (int, float), 5.0)),
+            settle_force_n=float(r.get(imp, "settle_force_n", (int, float), 20.0)),
+            settle_torque_n_m=float(r.get(imp, "settle_torque_n_m", (int, float), 2.0)),
             wrench_limit_n=float(r.get(p, "wrench_limit_n", (int, float), 60.0)),
             watchdog_s=float(r.get(p, "watchdog_s", (int, float), 0.2)),
             velocity_guard=float(r.get(p, "velocity_guard", (int, float), 1.25)),

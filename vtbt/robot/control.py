@@ -40,7 +40,6 @@ class ArmController:
         self._set_damping(cfg.translational_stiffness, cfg.rotational_stiffness)
         self.tau = np.zeros(kin.nq)
         self.integral = np.zeros(6)
-        self.i_max = np.array([20.0] * 3 + [2.0] * 3)  # N, N m: anti-windup bound of the integral wrench
         self.dt = 0.002
         self._t_prev: float | None = None
         self._eye6, self._eyen = np.eye(6), np.eye(kin.nq)
@@ -84,6 +83,8 @@ class ArmController:
             self.timing = PathTiming(length, v, 4 * v, 40 * v)
             self.mode = "linear"
             self.tolerance_m, self.settle_timeout_s, self.tolerance_rad = cmd.tolerance_m, cmd.settle_timeout_s, cmd.tolerance_rad
+            # anti-windup bound of the settle's integral wrench: the most of a load's pull it overcomes
+            self.i_max = np.array([self.cfg.settle_force_n] * 3 + [self.cfg.settle_torque_n_m] * 3)
             self.in_band_since: float | None = None
             status.info["duration_s"] = self.timing.duration
         elif isinstance(cmd, ImpedanceHold):
