@@ -206,8 +206,11 @@ class ArmController:
                                             f"for {te - self.in_band_since:.1f} s)")
                         else:
                             speed = float(np.linalg.norm(v[:3]))
+                            band = "" if tol is None else (
+                                f"; outside {tol * 1e3:.1f} mm, {np.degrees(self.tolerance_rad):.1f} deg" if self.in_band_since is None
+                                else f"; within its tolerance only the last {te - self.in_band_since:.1f} s")
                             self._halt(q, f"did not settle at the pose: error {pe * 1e3:.1f} mm, {np.degrees(re):.1f} deg, "
-                                          f"moving at {speed * 1e3:.1f} mm/s")
+                                          f"moving at {speed * 1e3:.1f} mm/s{band}")
             elif self.mode == "impedance":
                 self.status.info["error_m"] = float(np.linalg.norm(e[:3]))
                 self.status.info["force_n"] = force
