@@ -4,9 +4,9 @@ description: >
   other end is free; the shirt's left half hangs below it. Find the shirt's edge on a search line
   by touch (Algorithm 1, retried once from a wider range) and keep the confirming probe, 1.5 cm
   inside the edge, closed as the grasp (one pad feels no shirt: regrasp 1 cm further in; search once
-  more if that fails too), walk the enclosing trajectory
-  tracking the demonstration's shear (Algorithm 2; the force limit stops it and releases the shirt
-  safely) while the front camera watches the free arm: still bare at the top of the lift, the
+  more if that fails too), walk the enclosing trajectory tracking the demonstration's shear
+  (Algorithm 2; the force limit, or the shirt slipping out of the pinch, stops it and releases the
+  shirt safely) while the front camera watches the free arm: still bare at the top of the lift, the
   collar missed the tip, so lower the shirt back along the path and walk once more, reaching
   15 % further out from the grasp, 0.75 cm nearer the hanger plane. Release (opening the fingers
   only 3 cm, so they do not sweep the collar off the arm), draw the fingers out, report what the
@@ -119,6 +119,9 @@ root:
               - skill: collar_margin
                 name: margin
                 outputs: {margin_m: "{margin_m}", free_arm_inside: "{free_arm_inside}"}
+              - skill: cloth_held        # a shirt that slips out of the pinch stops the walk there (it would walk on empty)
+                name: still_pinched
+                params: {pads: [], locks: [cloth_lock], hold_s: 0.0, timeout_s: 1.0, watch: true}
               - skill: arm_covered       # the front camera at the top of the lift: the collar has passed the tip by then
                 name: watch_the_free_arm
                 params: {after_z_m: 0.72, delay_s: 1.0}   # the path tops out at 0.76 (0.74-0.78 as the bench moves the search line)
@@ -166,6 +169,9 @@ root:
                   - skill: collar_margin
                     name: margin_2
                     outputs: {margin_m: "{margin_m}", free_arm_inside: "{free_arm_inside}"}
+                  - skill: cloth_held
+                    name: still_pinched_2
+                    params: {pads: [], locks: [cloth_lock], hold_s: 0.0, timeout_s: 1.0, watch: true}
                 success: one
               seconds: 330
         - name: safe_abort
