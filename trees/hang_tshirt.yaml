@@ -5,8 +5,8 @@ description: >
   by touch (Algorithm 1, retried once from a wider range) and keep the confirming probe, 1.5 cm
   inside the edge, closed as the grasp (one pad feels no shirt: regrasp 1 cm further in; search once
   more if that fails too), walk the enclosing trajectory tracking the demonstration's shear
-  (Algorithm 2; the force limit, or the shirt slipping out of the pinch, stops it and releases the
-  shirt safely) while the front camera watches the free arm: still bare at the top of the lift, the
+  (Algorithm 2; the force limit stops it and releases the shirt safely; the shirt slipping out of
+  the pinch stops it too, and the scene decides whether it hangs) while the front camera watches the free arm: still bare at the top of the lift, the
   collar missed the tip, so lower the shirt back along the path and walk once more, reaching
   15 % further out from the grasp, 0.75 cm nearer the hanger plane. Release (opening the fingers
   only 3 cm, so they do not sweep the collar off the arm), draw the fingers out, report what the
@@ -23,6 +23,7 @@ blackboard:
   hanger_centre: [0.70, 0.0, 0.70]  # the hanger as the other hand holds it (known: Sec. III-B)
   free_tip: [0.53, 0.0, 0.65]       # its free (left) arm's tip
   seen_at_the_top: -1.0             # set by the camera's watch at the top of the lift (-1: not judged)
+  pinch_slipped: false              # set by the watch beside a walk: the shirt slipped out of the pinch
 root:
   name: hang_tshirt
   sequence:
@@ -122,6 +123,7 @@ root:
               - skill: cloth_held        # a shirt that slips out of the pinch stops the walk there (it would walk on empty)
                 name: still_pinched
                 params: {pads: [], locks: [cloth_lock], hold_s: 0.0, timeout_s: 1.0, watch: true}
+                outputs: {slipped: "{pinch_slipped}"}
               - skill: arm_covered       # the front camera at the top of the lift: the collar has passed the tip by then
                 name: watch_the_free_arm
                 params: {after_z_m: 0.72, delay_s: 1.0}   # the path tops out at 0.76 (0.74-0.78 as the bench moves the search line)
@@ -131,7 +133,7 @@ root:
           seconds: 330
         - name: lower_and_walk_again     # the arm was still bare at the top: the collar went past the tip outside it
           sequence:
-            - condition: "{seen_at_the_top} >= 0 and {seen_at_the_top} < 0.5"
+            - condition: "{seen_at_the_top} >= 0 and {seen_at_the_top} < 0.5 and not {pinch_slipped}"
               name: the_collar_missed_the_tip
             - skill: retrace_path
               name: lower_it_back
@@ -172,8 +174,16 @@ root:
                   - skill: cloth_held
                     name: still_pinched_2
                     params: {pads: [], locks: [cloth_lock], hold_s: 0.0, timeout_s: 1.0, watch: true}
+                    outputs: {slipped: "{pinch_slipped}"}
                 success: one
               seconds: 330
+        - name: slipped_out              # the shirt slipped out of the pinch on a walk: nothing is left to walk with,
+          sequence:                      # so release and let the scene say whether it hangs (measured with a wider
+            - condition: "{pinch_slipped}"   # tracker: a stiff large shirt that slipped out on its second walk hung)
+              name: the_shirt_slipped_out
+            - skill: log
+              name: report_slip
+              params: {message: "the shirt slipped out of the pinch: the walk stopped there"}
         - name: safe_abort
           sequence:
             - skill: open_gripper

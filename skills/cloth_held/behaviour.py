@@ -31,7 +31,8 @@ class ClothHeld(Skill):
         "grace_s": Param("float", 0.2, "with watch: a hold lost for less than this (a pad's flicker) is not lost",
                          range=(0.0, None)),
     }
-    outputs = {"normal_forces_n": Port("list", "each pad's normal force at the end, N")}
+    outputs = {"normal_forces_n": Port("list", "each pad's normal force at the end, N"),
+               "slipped": Port("bool", "a lock let go because the cloth outpulled the pinch's friction (not opened)")}
 
     def setup(self, **kwargs) -> None:
         robot = robot_of(self)
@@ -57,14 +58,14 @@ class ClothHeld(Skill):
         if not lost:
             self.since = now if self.since is None else self.since
             if now - self.since + 1e-9 >= self.p["hold_s"]:
-                self.write("normal_forces_n", forces)
+                self._report(forces, states)
                 if not self.p["watch"]:
                     return Status.SUCCESS
                 self.held_since = now
         else:
             self.since = None
             if now - self.t0 > self.p["timeout_s"]:
-                self.write("normal_forces_n", forces)
+                self._report(forces, states)
                 return self.fail(f"not held at {', '.join(lost)} (pad normal forces {forces} N)")
         return Status.RUNNING
 
@@ -75,7 +76,12 @@ class ClothHeld(Skill):
         self.lost_since = now if self.lost_since is None else self.lost_since
         if now - self.lost_since + 1e-9 < self.p["grace_s"]:
             return Status.RUNNING
-        self.write("normal_forces_n", forces)
-        how = " (slipped out of the pinch)" if any(st.slipped for st in states) else ""
+        how = " (slipped out of the pinch)" if self._report(forces, states) else ""
         return self.fail(f"hold lost at {', '.join(lost)}{how}, {self.lost_since - self.held_since:.1f} s into the "
                          f"watch (pad normal forces {forces} N)")
+
+    def _report(self, forces: list[float], states: list) -> bool:
+        slipped = any(st.slipped for st in states)
+        self.write("normal_forces_n", forces)
+        self.write("slipped", slipped)
+        return slipped
