@@ -33,20 +33,21 @@ def test_a_pull_past_the_pinchs_friction_slips_out_and_the_lock_says_so(slip_fri
 
 @pytest.mark.parametrize("slip_friction, slips", [(None, False), (0.4, True)])
 def test_a_watch_beside_the_walk_stops_it_when_the_cloth_slips_out(slip_friction, slips, tmp_path, vtbt_harness):
-    """``cloth_held`` with ``watch`` in parallel with the walk: a strip that slips out of the pinch
-    fails the walk then, saying so, instead of the walk going on empty; a strip that holds lets the
-    walk finish."""
+    """``cloth_held`` with ``watch`` in parallel with the walk (as the hanging tree has it): a strip
+    that slips out of the pinch stops the walk then, saying so, and its ``slipped`` lets the tree
+    take the branch for a slip; a strip that holds lets the walk finish."""
     from vtbt.backends.mujoco.backend import MujocoBackend
 
     (tmp_path / "path.yaml").write_text(PATH)
     b = MujocoBackend(robot=strip_setup(tmp_path / "s", 2e5, slip_friction) + "/setup.yaml")
-    watch = {"skill": "cloth_held", "params": {"pads": ["left_pad", "right_pad"], "locks": ["cloth_lock"],
-                                               "hold_s": 0.1, "watch": True}}
+    watch = {"skill": "cloth_held", "params": {"pads": [], "locks": ["cloth_lock"], "hold_s": 0.0, "watch": True},
+             "outputs": {"slipped": "{slipped}"}}
     walk = enclose("fixed", str(tmp_path / "path.yaml"))
-    res = vtbt_harness.run_tree(grasp_then({"parallel": [walk, watch], "success": "one"}), backend=b, max_time_s=60)
+    after_a_slip = {"sequence": [{"condition": "{slipped}"}, {"set": {"went_on": True}}]}
+    tree = grasp_then({"fallback": [{"parallel": [walk, watch], "success": "one"}, after_a_slip]})
+    tree["blackboard"].update(slipped=False, went_on=False)
+    res = vtbt_harness.run_tree(tree, backend=b, max_time_s=60)
+    assert res.status == "SUCCESS", res.reason
     walked = len(res.outputs["trajectory"])  # points of the path walked: all 10 of its 8.6 cm when held
-    if not slips:
-        assert res.status == "SUCCESS" and walked == 10, (res.reason, walked)
-        return
-    assert res.status == "FAILURE" and "slipped out of the pinch" in res.reason, res.reason
-    assert walked < 10  # stopped before the walk's end
+    assert res.outputs["slipped"] == res.outputs["went_on"] == slips, res.outputs
+    assert (walked < 10) == slips, walked  # a slip stopped the walk before its end
