@@ -77,8 +77,9 @@ class ClothHeld(Skill):
         if now - self.lost_since + 1e-9 < self.p["grace_s"]:
             return Status.RUNNING
         how = " (slipped out of the pinch)" if self._report(forces, states) else ""
+        pads = f" (pad normal forces {forces} N)" if forces else ""
         return self.fail(f"hold lost at {', '.join(lost)}{how}, {self.lost_since - self.held_since:.1f} s into the "
-                         f"watch (pad normal forces {forces} N)")
+                         f"watch{pads}")
 
     def _report(self, forces: list[float], states: list) -> bool:
         slipped = any(st.slipped for st in states)
