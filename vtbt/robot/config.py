@@ -209,8 +209,8 @@ def _parse_part(r: _Reader, name: str, p: Any, mark: Mark) -> Any:
         r.known(lim, {"velocity", "acceleration", "jerk", "effort"}, "limits")
         r.known(gains, {"kp", "kd"}, "gains")
         imp = r.get(p, "impedance", LMap, yamlsrc.new_map(r.path))
-        r.known(imp, {"translational", "rotational", "damping_ratio", "nullspace_kp", "settle_force_n", "settle_torque_n_m"},
-                "impedance")
+        r.known(imp, {"translational", "rotational", "damping_ratio", "nullspace_kp", "settle_force_n",
+                      "settle_torque_n_m"}, "impedance")
         vals = dict(velocity=r.vector(lim, "velocity", n), acceleration=r.vector(lim, "acceleration", n),
                     jerk=r.vector(lim, "jerk", n), effort=r.vector(lim, "effort", n),
                     kp=r.vector(gains, "kp", n), kd=r.vector(gains, "kd", n))

@@ -82,7 +82,8 @@ class ArmController:
             v = np.array([cmd.speed_m_s, cmd.speed_rad_s])
             self.timing = PathTiming(length, v, 4 * v, 40 * v)
             self.mode = "linear"
-            self.tolerance_m, self.settle_timeout_s, self.tolerance_rad = cmd.tolerance_m, cmd.settle_timeout_s, cmd.tolerance_rad
+            self.tolerance_m, self.tolerance_rad = cmd.tolerance_m, cmd.tolerance_rad
+            self.settle_timeout_s = cmd.settle_timeout_s
             # anti-windup bound of the settle's integral wrench: the most of a load's pull it overcomes
             self.i_max = np.array([self.cfg.settle_force_n] * 3 + [self.cfg.settle_torque_n_m] * 3)
             self.in_band_since: float | None = None
@@ -206,9 +207,11 @@ class ArmController:
                                             f"for {te - self.in_band_since:.1f} s)")
                         else:
                             speed = float(np.linalg.norm(v[:3]))
-                            band = "" if tol is None else (
-                                f"; outside {tol * 1e3:.1f} mm, {np.degrees(self.tolerance_rad):.1f} deg" if self.in_band_since is None
-                                else f"; within its tolerance only the last {te - self.in_band_since:.1f} s")
+                            band = ""
+                            if tol is not None and self.in_band_since is None:
+                                band = f"; outside {tol * 1e3:.1f} mm, {np.degrees(self.tolerance_rad):.1f} deg"
+                            elif tol is not None:
+                                band = f"; within its tolerance only the last {te - self.in_band_since:.1f} s"
                             self._halt(q, f"did not settle at the pose: error {pe * 1e3:.1f} mm, {np.degrees(re):.1f} deg, "
                                           f"moving at {speed * 1e3:.1f} mm/s{band}")
             elif self.mode == "impedance":

@@ -11,8 +11,8 @@ from typing import Protocol, runtime_checkable
 import numpy as np
 
 from .kinematics import IKResult, Kinematics
-from .messages import (LINEAR_SETTLE_RAD, LINEAR_SETTLE_TIMEOUT_S, ArmState, CameraFrame, ClothLockState, GripperState, LatchState,
-                       MotionStatus, TactileFrame, TouchArray, TruthFrame)
+from .messages import (LINEAR_SETTLE_RAD, LINEAR_SETTLE_TIMEOUT_S, ArmState, CameraFrame, ClothLockState, GripperState,
+                       LatchState, MotionStatus, TactileFrame, TouchArray, TruthFrame)
 
 
 @runtime_checkable

@@ -11,8 +11,8 @@ import numpy as np
 from ...robot.config import ArmConfig, CameraConfig, GripperConfig
 from ...robot.control import ArmController, GripperController
 from ...robot.kinematics import IKResult, Kinematics
-from ...robot.messages import (LINEAR_SETTLE_RAD, LINEAR_SETTLE_TIMEOUT_S, ArmState, CameraFrame, GripperState, ImpedanceHold, JointMove,
-                               LinearMove, MotionStatus, Stop, StreamTarget)
+from ...robot.messages import (LINEAR_SETTLE_RAD, LINEAR_SETTLE_TIMEOUT_S, ArmState, CameraFrame, GripperState,
+                               ImpedanceHold, JointMove, LinearMove, MotionStatus, Stop, StreamTarget)
 from ...errors import VtbtError
 from .gl import renderer
 from .sensors import frame_due
