@@ -220,13 +220,14 @@ def test_a_linear_move_held_short_by_a_load_is_reached_only_within_its_tolerance
     assert arm.state().fault == "" if reached else arm.state().fault.startswith("did not settle")
 
 
-def _pushed_move(push, settle: tuple[float, float] = (20.0, 2.0), **move_kwargs):
+def _pushed_move(push, settle: tuple[float, float] | None = None, **move_kwargs):
     """A 3 cm move up while ``push(t)`` (N, or N and N m, world, on the gripper; t from the command)
     acts: the motion's status, its duration and the tool's distance from the goal at every step."""
     b = MujocoBackend(robot=WALL)
     b.start(0)
     arm = _arms(b)[0]
-    arm.ctrl.cfg.settle_force_n, arm.ctrl.cfg.settle_torque_n_m = settle
+    if settle is not None:  # (N, N m): the settle's integral bound, else the robot's own
+        arm.ctrl.cfg.settle_force_n, arm.ctrl.cfg.settle_torque_n_m = settle
     body = mujoco.mj_name2id(b.model, mujoco.mjtObj.mjOBJ_BODY, "kinova_gen3_2f85/gripper_base")
     goal = arm.fk()
     goal[2, 3] += 0.03

@@ -142,19 +142,15 @@ class MujocoClothLock:
         self.vertex, self.force, self.n = -1, 0.0, 0
         self.slipped = False
 
-    def _held(self) -> tuple[np.ndarray, np.ndarray]:
-        """(force the equalities put on the finger, world; unit vector across the pads)."""
-        d = self.data
-        across = d.geom_xpos[self.pads[1]] - d.geom_xpos[self.pads[0]]
-        return connect_force(d, self.eqs), across / max(float(np.linalg.norm(across)), 1e-9)
-
     def carried_n(self, on_pads: np.ndarray) -> float:
         """The pull the held cloth puts on the fingers along the pads' faces (N): the load the
         pinch's friction must bear: what the equalities and the pads' contacts (``on_pads``) bear
         together, since the equalities also hold the held vertices against the pads' own contact
         forces on them. Across the pads they take up part of the squeeze: left out."""
-        total, n = self._held()
-        total = total + on_pads
+        d = self.data
+        across = d.geom_xpos[self.pads[1]] - d.geom_xpos[self.pads[0]]
+        n = across / max(float(np.linalg.norm(across)), 1e-9)
+        total = connect_force(d, self.eqs) + on_pads
         return float(np.linalg.norm(total - (total @ n) * n))
 
     def grip_n(self) -> float:
