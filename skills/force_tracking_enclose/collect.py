@@ -29,6 +29,7 @@ STATION = "robots/tshirt_hanging/setup.yaml"
 TREE = "trees/hang_tshirt.yaml"
 TOOL = [0.0, 90.0, 0.0]
 GRASPED = "find_and_grasp"  # the tree's step that ends with the shirt held
+LOCK = "cloth_lock"  # the station's grasp lock: a walk of D stops when the shirt slips out of it
 
 
 def task_tree() -> dict[str, Any]:
@@ -250,7 +251,10 @@ def collect_field(argv: list[str]) -> int:
 def _along_shifted_demo(ns: argparse.Namespace, walked: dict[str, Any]) -> tuple[np.ndarray, np.ndarray, list[dict[str, Any]]]:
     """One episode per shift (the same seed: the same grasp), the path walked with the fixed method
     until its end or the pad's limit - a walk stopped at the limit keeps the points it measured,
-    as the paper's region ends where the shear reaches the sensor's limit."""
+    as the paper's region ends where the shear reaches the sensor's limit - or until the shirt slips
+    out of the pinch (a watch on the grasp lock, as in the task tree): an empty pinch reads ~0 px,
+    and D once held 26 such readings past x = -0.30 m, from which N_o learned that drawing the collar
+    further out releases its pull, and Eq. 4 shifted stiffer shirts' paths outwards into the limit."""
     from concurrent.futures import ThreadPoolExecutor
 
     from .demo import load_demo, resolve
@@ -272,11 +276,16 @@ def _along_shifted_demo(ns: argparse.Namespace, walked: dict[str, Any]) -> tuple
     def walk(shift: tuple[float, float]) -> dict[str, Any]:
         tree = steps + [
             {"name": "walk_or_stop", "fallback": [
-                {"skill": "force_tracking_enclose", "name": "walk_shifted",
-                 "params": {"method": "fixed", "demo": ns.demo, "offset_m": list(shift), **walked,
-                            "rpy_deg": TOOL, "timeout_s": 400.0},
-                 "inputs": {"x_grasp": "{x_grasp}"}, "outputs": {"forces": "{forces}", "trajectory": "{trajectory}"}},
-                {"skill": "log", "name": "stopped", "params": {"message": "walk stopped (limit or blocked)"}}]},
+                {"name": "walk_while_held", "parallel": [
+                    {"skill": "force_tracking_enclose", "name": "walk_shifted",
+                     "params": {"method": "fixed", "demo": ns.demo, "offset_m": list(shift), **walked,
+                                "rpy_deg": TOOL, "timeout_s": 400.0},
+                     "inputs": {"x_grasp": "{x_grasp}"},
+                     "outputs": {"forces": "{forces}", "trajectory": "{trajectory}"}},
+                    {"skill": "cloth_held", "name": "still_pinched", "outputs": {"slipped": "{slipped}"},
+                     "params": {"pads": [], "locks": [LOCK], "hold_s": 0.0, "timeout_s": 1.0, "watch": True}}],
+                 "success": "one"},
+                {"skill": "log", "name": "stopped", "params": {"message": "walk stopped (limit, blocked or slipped)"}}]},
             {"skill": "open_gripper", "name": "release"},
         ]
         rc, bb, said = run_tree({"tree": "collect_tshirt_field", **tick, "blackboard": bb0,
@@ -306,11 +315,15 @@ def _along_shifted_demo(ns: argparse.Namespace, walked: dict[str, Any]) -> tuple
         T = np.asarray(bb.get("trajectory", []), float).reshape(-1, 2)
         Fw = np.asarray(bb.get("forces", []), float).reshape(-1, 2)
         n = min(len(T), len(Fw))
+        slipped = bool(bb.get("slipped", False))
+        if slipped:  # the walk read on while the watch's grace ran: its last reading may be of an empty pinch
+            n = max(0, n - 1)
         X.append(T[:n] - g)
         F.append(Fw[:n])
         walks.append({"shift_m": list(shift), "points": n, "x_grasp": list(map(float, bb["x_grasp"])),
-                      "peak_px": float(np.linalg.norm(Fw[:n], axis=1).max()) if n else 0.0})
-        print(f"  shift {shift}: {n} points, peak {walks[-1]['peak_px']:.2f} px, grasp x {bb['x_grasp'][0]:.3f}")
+                      "peak_px": float(np.linalg.norm(Fw[:n], axis=1).max()) if n else 0.0, "slipped": slipped})
+        print(f"  shift {shift}: {n} points, peak {walks[-1]['peak_px']:.2f} px, grasp x {bb['x_grasp'][0]:.3f}"
+              + (" (the shirt slipped out of the pinch: the walk stopped there)" if slipped else ""))
     return np.concatenate(X), np.concatenate(F), walks
 
 

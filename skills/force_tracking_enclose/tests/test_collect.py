@@ -37,10 +37,14 @@ def test_walks_and_the_demonstration_make_one_dataset(tmp_path, monkeypatch):
         gx, gy, gz = json.loads(str(z["meta"]))["x_grasp"]  # the walks grasp where the demonstration did
 
     def fake_run(doc, robot, seed, max_time_s):
-        walk = doc["root"]["sequence"][-2]["fallback"][0]
+        walk = collect.skill_node(doc["root"], "walk_shifted")
         dx, dz = walk["params"]["offset_m"]
         T = [[gx + dx - 0.01 * k, gz + dz] for k in range(3)]  # three waypoints, then the limit
-        return 0, {"x_grasp": [gx, gy, gz], "trajectory": T, "forces": [[-1.0, 0.0]] * 3}, ""
+        if dz:  # this one: four, and the shirt slipped out of the pinch (the watch beside the walk saw it)
+            T.append([gx + dx - 0.03, gz + dz])
+            return 0, {"x_grasp": [gx, gy, gz], "trajectory": T, "forces": [[-1.0, 0.0]] * 3 + [[0.0, 0.0]],
+                       "slipped": True}, ""
+        return 0, {"x_grasp": [gx, gy, gz], "trajectory": T, "forces": [[-1.0, 0.0]] * 3, "slipped": False}, ""
 
     monkeypatch.setattr(collect, "run_tree", fake_run)
     out = tmp_path / "D.npz"
@@ -51,6 +55,7 @@ def test_walks_and_the_demonstration_make_one_dataset(tmp_path, monkeypatch):
     assert len(X) == len(X_d) + 6
     assert np.allclose(X[len(X_d)], [0.03, 0.0]) and np.allclose(X[-1], [-0.02, -0.03])  # relative to the grasp
     assert [w["shift_m"] for w in meta["walks"]] == [[0.0, 0.0], [0.03, 0.0], [0.0, -0.03]]
+    assert [w.get("slipped") for w in meta["walks"]] == [None, False, True]  # its empty pinch's reading left out
 
 
 def tree_walking(tmp_path, monkeypatch, **params):
@@ -79,7 +84,7 @@ def test_the_walks_take_the_task_trees_limit_and_plane(tmp_path, monkeypatch):
     seen = []
 
     def fake_run(doc, robot, seed, max_time_s):
-        seen.append(doc["root"]["sequence"][-2]["fallback"][0])
+        seen.append(collect.skill_node(doc["root"], "walk_shifted"))
         return 0, {"x_grasp": [0.7, -0.03, 0.46], "trajectory": [[0.73, 0.46]], "forces": [[0.5, 0.0]]}, ""
 
     monkeypatch.setattr(collect, "run_tree", fake_run)
