@@ -104,6 +104,11 @@ class ForceTrackingEnclose(StepwiseSkill):
                         "the grasp - each reading is shifted by what the demonstration read at the grasp minus what "
                         "this grasp reads there (a pinch that presses the gel unevenly offsets every reading; the "
                         "limit and the recorded forces stay the pad's own)"),
+        "rise_px": Param("float", 0.0, "tracking: a step over which the shear would rise by more than this (the last "
+                         "reading's rise per metre, extrapolated) is walked in pieces, each read and given to Eq. 3 "
+                         "before the next: a shirt that stiffens faster than the field expects is corrected on the "
+                         "way, not after the limit (0: whole steps, the paper)", range=(0.0, None)),
+        "min_piece_m": Param("float", 0.005, "tracking: the shortest piece of a step (rise_px)", range=(1e-4, 0.1)),
         "rpy_deg": Param("vec3", [0.0, 0.0, 0.0], "tool orientation held through the motion"),
         "plane_y": Param("float", 0.0, "the walk's plane (world y, m; the paper walks in the hanger's): the shirt hangs "
                          "only if the collar's back layer passes behind the free tip and its front layer in front, "
@@ -194,11 +199,31 @@ class ForceTrackingEnclose(StepwiseSkill):
             if method == "fixed":
                 x = self.X_d[t + 1] + offset
             elif method == "tracking":
-                x = tracker.next_waypoint(t, x, self.F - self.base)
+                x = yield from self._approach(tracker, t, x, tracker.next_waypoint(t, x, self.F - self.base))
             else:
                 target = yield from self._gradient_step(x, self.F_d[t + 1])
                 w = w + np.clip(target - self.X_d[t + 1] - w, -0.02, 0.02)  # no more than 2 cm a step
                 x = self.X_d[t + 1] + w
+
+    def _approach(self, tracker: ForceTracker, t: int, x: np.ndarray, target: np.ndarray) -> Iterator[Any]:
+        """Walk from ``x`` towards waypoint ``t + 1`` in pieces while the shear rises fast (rise_px):
+        each piece's reading goes to Eq. 3 and the waypoint is planned again from there."""
+        rise = self.p["rise_px"]
+        while rise > 0 and len(self.forces) >= 2:
+            step = float(np.linalg.norm(target - x))
+            moved = float(np.linalg.norm(np.subtract(self.visited[-1], self.visited[-2])))
+            gain = float(np.linalg.norm(self.forces[-1]) - np.linalg.norm(self.forces[-2]))
+            if moved < 1e-6 or gain <= 0:
+                break
+            pieces = min(int(np.ceil(gain / moved * step / rise)), int(step // self.p["min_piece_m"]))
+            if pieces <= 1:
+                break
+            x = x + (target - x) / pieces
+            yield from self._go(x)
+            self._record(x)
+            tracker.observe(x, self.F - self.base)
+            target = tracker.replan(t)
+        return target
 
     def _gradient_step(self, x: np.ndarray, F_goal: np.ndarray) -> Iterator[Any]:
         """Central differences along both axes (4 probes); the point where the local linear model

@@ -261,6 +261,7 @@ class ForceTracker:
         self.w = np.zeros(2) if w0 is None else np.asarray(w0, float).copy()  # a walk may start shifted
         self.M = np.eye(2)
         self.A, self.b, self.active = np.eye(2), np.zeros(2), False
+        self._w_from = self.w.copy()
 
     @property
     def steps(self) -> int:
@@ -269,15 +270,25 @@ class ForceTracker:
     def first_waypoint(self) -> np.ndarray:
         return self.X_d[0] + self.w
 
+    def observe(self, x: np.ndarray, F: np.ndarray) -> None:
+        """One more reading for Eq. 3 (a waypoint's, or one taken on the way to it)."""
+        self.X_run.append(np.asarray(x, float))
+        self.F_run.append(np.asarray(F, float))
+        self.P_run.append(self.No.numpy(np.asarray(x, float)[None])[0])
+
     def next_waypoint(self, t: int, x_t: np.ndarray, F_t: np.ndarray) -> np.ndarray | None:
         """Record the force measured at waypoint ``t`` (0-based); the next waypoint, None at the end."""
-        self.X_run.append(np.asarray(x_t, float))
-        self.F_run.append(np.asarray(F_t, float))
-        self.P_run.append(self.No.numpy(np.asarray(x_t, float)[None])[0])
+        self.observe(x_t, F_t)
         if t + 1 >= self.steps:
             return None
-        if t + 1 < self.min_points:  # the paper: the demonstration's own next point while t < 6
-            return self.X_d[t + 1] + self.w
+        self._w_from = self.w.copy()  # the most the shift may change is counted per waypoint
+        return self.replan(t)
+
+    def replan(self, t: int) -> np.ndarray:
+        """Waypoint ``t + 1`` from all readings so far: after :meth:`next_waypoint`, again after each
+        reading taken on the way there (the shift still changes by at most ``max_step_m`` in all)."""
+        if len(self.X_run) < self.min_points and t + 1 < self.min_points:
+            return self.X_d[t + 1] + self.w  # the paper: the demonstration's own next point while t < 6
         self.A, self.b, self.active = fit_affine(self.No, np.array(self.X_run), np.array(self.F_run),
                                                  min_points=self.min_points, min_force_n=self.min_force_n,
                                                  nominal=np.array(self.P_run), informative_only=self.informative_only,
@@ -286,9 +297,8 @@ class ForceTracker:
         if not self.active and self.informative_only:
             return self.M @ self.X_d[t + 1] + self.w  # no evidence yet: keep the path as it is
         end = self.steps if self.horizon <= 0 else min(self.steps, t + 1 + self.horizon)
-        w_prev = self.w.copy()
         self.M, w, _, _ = shift_trajectory(self.No, self.A, self.b, self.X_d[t + 1:end], self.F_d[t + 1:end],
                                            w0=self.w, affine=self.affine, iters=self.iters,
                                            max_shift_m=self.max_shift_m, above_px=self.above_px)
-        self.w = w_prev + np.clip(w - w_prev, -self.max_step_m, self.max_step_m)
+        self.w = self._w_from + np.clip(w - self._w_from, -self.max_step_m, self.max_step_m)
         return self.M @ self.X_d[t + 1] + self.w

@@ -157,6 +157,29 @@ def test_tracking_follows_the_demonstration_force_on_a_stiffer_strip(learned, tm
     assert errs["tracking"] < 0.7 * errs["fixed"], errs  # measured here: 0.62 vs 1.17 px
 
 
+def test_tracking_walks_a_steeply_rising_step_in_pieces(learned, tmp_path, vtbt_harness):
+    """``rise_px``: where the last reading rose fast, the next step is walked in pieces, each read
+    and given to Eq. 3 before the next: on the stiffer strip the shear rises in smaller increments
+    and peaks lower than with whole steps."""
+    d, _, _ = learned
+    demo = np.load(d / "demo.npz")["F_d"]
+    stiff = strip_setup(tmp_path / "stiff", 3.5e5)
+    walks = {}
+    for rise in (0.0, 0.5):
+        py_trees.blackboard.Blackboard.clear()
+        res = vtbt_harness.run_tree(grasp_then(enclose("tracking", str(d / "demo.npz"), field=str(d / "field.pt"),
+                                                       rise_px=rise, min_piece_m=0.003)), robot=stiff, max_time_s=90)
+        assert res.status == "SUCCESS", (rise, res.reason)
+        walks[rise] = np.array(res.outputs["trajectory"]), np.linalg.norm(np.array(res.outputs["forces"]), axis=1)
+    (T0, F0), (T, F) = walks[0.0], walks[0.5]
+    print("shear per reading (px): whole steps", F0.round(2), "pieces", F.round(2))
+    assert len(T0) == len(demo) and len(T) > len(demo) + 2  # pieces were walked
+    assert np.diff(F).max() < np.diff(F0).max()  # the shear rose in smaller increments
+    assert F.max() < F0.max()  # and Eq. 3, told on the way, kept it lower
+    print("largest rise per reading (px): whole steps", np.diff(F0).max(), "pieces", np.diff(F).max(),
+          "readings", len(T0), len(T))
+
+
 def test_gradient_baseline_corrects_by_local_exploration(learned, tmp_path, vtbt_harness):
     """The paper's Sec. IV-C baseline: four exploratory moves per waypoint, then a local correction.
     It needs no dataset; it tracks the demonstration force better than the nominal path does."""
