@@ -50,12 +50,13 @@ def tracker_options(params: dict[str, Any]) -> dict[str, Any]:
     def get(name: str) -> Any:
         return params.get(name, ForceTrackingEnclose.params[name].default)
 
-    above = float(get("above_px"))
+    above, below = float(get("above_px")), float(get("below_px"))
     return {"affine": bool(get("affine")), "min_force_n": float(get("min_force_px")),
             "informative_only": bool(get("fit_informative_only")), "count_expected": bool(get("count_expected")),
             "prior_points": float(get("prior_points")),
             "horizon": int(get("horizon")), "max_step_m": float(get("max_step_m")), "forget": float(get("forget")),
             "max_shift_m": float(get("max_shift_m")), "above_px": None if above < 0 else above,
+            "below_px": None if below < 0 else below,
             "w0": np.asarray(get("offset_m"), float)}
 
 
@@ -98,6 +99,9 @@ class ForceTrackingEnclose(StepwiseSkill):
                              "has samples: beyond, the field extrapolates)", range=(1e-3, 0.5)),
         "above_px": Param("float", -1.0, "tracking: if >= 0, Eq. 4 moves the path only where it would pull harder "
                           "than the demonstration by more than this (px); -1: both ways, the paper", range=(-1.0, None)),
+        "below_px": Param("float", -1.0, "tracking, with above_px: if >= 0, Eq. 4 also moves the path where it would "
+                          "pull less than the demonstration by more than this (a dead band: a path moved in to pull "
+                          "less comes back when the shirt then pulls much less); -1: a moved path stays", range=(-1.0, None)),
         "forget": Param("float", 1.0, "tracking: Eq. 3 weighs each reading this much less per newer one (1: all "
                         "alike, the paper)", range=(0.05, 1.0)),
         "rebase": Param("bool", False, "tracking and gradient: compare the shear with the demonstration's relative to "

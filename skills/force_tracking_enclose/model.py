@@ -159,7 +159,8 @@ def fit_affine(No: TactileField, X_run: np.ndarray, F_run: np.ndarray, *, min_po
 def shift_trajectory(No: TactileField, A: np.ndarray, b: np.ndarray, X_d: np.ndarray, F_d: np.ndarray, *,
                      w0: np.ndarray | None = None, affine: bool = False, iters: int = 8,
                      max_shift_m: float = 0.1, h: float = 1e-4,
-                     above_px: float | None = None) -> tuple[np.ndarray, np.ndarray, float, float]:
+                     above_px: float | None = None,
+                     below_px: float | None = None) -> tuple[np.ndarray, np.ndarray, float, float]:
     """Eq. 4 over the remaining demonstration ``X_d, F_d``: returns (M, w, error before, after).
 
     Minimises the paper's objective, the mean force-tracking error ``||N_t(M x + w) - F^d||`` (N)
@@ -172,6 +173,11 @@ def shift_trajectory(No: TactileField, A: np.ndarray, b: np.ndarray, X_d: np.nda
     ``above_px``: count a point's error only where the predicted shear is larger than the
     demonstration's by more than this (a path is moved to pull less, never to pull more; the margin
     keeps the field's own error from moving it). None: both ways, the paper.
+    ``below_px`` (with ``above_px``): count it also where the prediction is under the demonstration's
+    by more than this - a dead band instead of a one-sided cost, so that a path moved to pull less
+    comes back once the shirt pulls much less than demonstrated (one-sided, nothing pulls it back:
+    measured on a stiff large shirt, the path moved 5.7 cm in and the shear fell to 2.8 px where the
+    demonstration read 6.6, and the collar missed the tip). None: a moved path stays.
     """
     X_d, F_d = np.asarray(X_d, float), np.asarray(F_d, float)
     n = len(X_d)
@@ -188,7 +194,10 @@ def shift_trajectory(No: TactileField, A: np.ndarray, b: np.ndarray, X_d: np.nda
     mag_d = np.linalg.norm(F_d, axis=1)
 
     def counted(pred: np.ndarray) -> np.ndarray:
-        return np.linalg.norm(pred, axis=1) > mag_d + above_px if above_px is not None else np.ones(n, bool)
+        if above_px is None:
+            return np.ones(n, bool)
+        mag = np.linalg.norm(pred, axis=1)
+        return (mag > mag_d + above_px) | (mag < mag_d - below_px if below_px is not None else False)
 
     def cost(pred: np.ndarray) -> float:
         return float((np.linalg.norm(pred - F_d, axis=1) * counted(pred)).mean())
@@ -239,7 +248,7 @@ class ForceTracker:
     only, not the whole remainder: far points lie where D has no samples and the field
     extrapolates), ``max_step_m`` (how much the shift may change per waypoint), ``max_shift_m`` (how far
     it may go in all: where D has samples), ``forget`` and ``count_expected`` (see :func:`fit_affine`),
-    ``above_px`` (see :func:`shift_trajectory`) and ``w0`` (the shift the walk starts from; the paper's
+    ``above_px`` and ``below_px`` (see :func:`shift_trajectory`) and ``w0`` (the shift the walk starts from; the paper's
     is zero).
     """
 
@@ -247,14 +256,14 @@ class ForceTracker:
                  min_points: int = 6, min_force_n: float = 0.2, iters: int = 8, max_step_m: float = 0.01,
                  informative_only: bool = False, prior_points: float = 0.0, horizon: int = 0,
                  forget: float = 1.0, max_shift_m: float = 0.1, above_px: float | None = None,
-                 count_expected: bool = False, w0: np.ndarray | None = None):
+                 count_expected: bool = False, w0: np.ndarray | None = None, below_px: float | None = None):
         self.No, self.X_d, self.F_d = No, np.asarray(X_d, float), np.asarray(F_d, float)
         self.affine, self.min_points, self.min_force_n, self.iters = affine, min_points, min_force_n, iters
         self.max_step_m = max_step_m  # a fit on the first few, nearly equal readings is ill-conditioned
         # and once moved the arm 5+ cm in one step (saturating the pad)
         self.informative_only, self.prior_points, self.horizon = informative_only, prior_points, horizon
         self.forget, self.max_shift_m = forget, max_shift_m  # the shift stays where D has samples
-        self.above_px, self.count_expected = above_px, count_expected
+        self.above_px, self.below_px, self.count_expected = above_px, below_px, count_expected
         self.X_run: list[np.ndarray] = []
         self.F_run: list[np.ndarray] = []
         self.P_run: list[np.ndarray] = []  # N_o at each visited waypoint
@@ -299,6 +308,7 @@ class ForceTracker:
         end = self.steps if self.horizon <= 0 else min(self.steps, t + 1 + self.horizon)
         self.M, w, _, _ = shift_trajectory(self.No, self.A, self.b, self.X_d[t + 1:end], self.F_d[t + 1:end],
                                            w0=self.w, affine=self.affine, iters=self.iters,
-                                           max_shift_m=self.max_shift_m, above_px=self.above_px)
+                                           max_shift_m=self.max_shift_m, above_px=self.above_px,
+                                           below_px=self.below_px)
         self.w = self._w_from + np.clip(w - self._w_from, -self.max_step_m, self.max_step_m)
         return self.M @ self.X_d[t + 1] + self.w

@@ -127,6 +127,20 @@ def test_eq4_above_only_moves_a_path_that_pulls_harder_and_leaves_one_that_pulls
     assert np.linalg.norm(w_stiff) > 1e-3 and after < 0.9 * before, (before, after)  # measured: 1.03 -> 0.83 px
 
 
+def test_eq4_with_a_dead_band_moves_a_path_where_the_shirt_pulls_far_less(nominal):
+    """One-sided (above_px), a shirt pulling less than demonstrated everywhere leaves the path
+    where it is - so a path once moved in to pull less never comes back; with below_px it is moved
+    to pull more."""
+    No, _, _ = nominal
+    X_d, F_d = demo(No)
+    soft = 0.5 * np.eye(2)
+    _, w_stay, *_ = shift_trajectory(No, soft, np.zeros(2), X_d, F_d, iters=60, above_px=0.3)
+    assert np.array_equal(w_stay, np.zeros(2))
+    _, w_moved, before, after = shift_trajectory(No, soft, np.zeros(2), X_d, F_d, iters=60, above_px=0.3,
+                                                 below_px=0.3)
+    assert np.linalg.norm(w_moved) > 0.005 and after < 0.9 * before, (w_moved, before, after)  # measured: 0.83 -> 0.71 px
+
+
 def closed_loop(tracker: ForceTracker, true_field, F_d: np.ndarray) -> tuple[list[float], int | None]:
     """Walk ``tracker`` on a shirt whose shear is ``true_field``: the force error at each waypoint,
     and the waypoint where Eq. 3 switched on (None: never)."""
