@@ -101,7 +101,8 @@ class ForceTrackingEnclose(StepwiseSkill):
                           "than the demonstration by more than this (px); -1: both ways, the paper", range=(-1.0, None)),
         "below_px": Param("float", -1.0, "tracking, with above_px: if >= 0, Eq. 4 also moves the path where it would "
                           "pull less than the demonstration by more than this (a dead band: a path moved in to pull "
-                          "less comes back when the shirt then pulls much less); -1: a moved path stays", range=(-1.0, None)),
+                          "less comes back when the shirt then pulls much less); -1: a moved path stays",
+                          range=(-1.0, None)),
         "forget": Param("float", 1.0, "tracking: Eq. 3 weighs each reading this much less per newer one (1: all "
                         "alike, the paper)", range=(0.05, 1.0)),
         "rebase": Param("bool", False, "tracking and gradient: compare the shear with the demonstration's relative to "

@@ -285,7 +285,8 @@ def _along_shifted_demo(ns: argparse.Namespace, walked: dict[str, Any]) -> tuple
                     {"skill": "cloth_held", "name": "still_pinched", "outputs": {"slipped": "{slipped}"},
                      "params": {"pads": [], "locks": [LOCK], "hold_s": 0.0, "timeout_s": 1.0, "watch": True}}],
                  "success": "one"},
-                {"skill": "log", "name": "stopped", "params": {"message": "walk stopped (limit, blocked or slipped)"}}]},
+                {"skill": "log", "name": "stopped",
+                 "params": {"message": "walk stopped (limit, blocked or slipped)"}}]},
             {"skill": "open_gripper", "name": "release"},
         ]
         rc, bb, said = run_tree({"tree": "collect_tshirt_field", **tick, "blackboard": bb0,

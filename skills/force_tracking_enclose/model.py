@@ -248,8 +248,8 @@ class ForceTracker:
     only, not the whole remainder: far points lie where D has no samples and the field
     extrapolates), ``max_step_m`` (how much the shift may change per waypoint), ``max_shift_m`` (how far
     it may go in all: where D has samples), ``forget`` and ``count_expected`` (see :func:`fit_affine`),
-    ``above_px`` and ``below_px`` (see :func:`shift_trajectory`) and ``w0`` (the shift the walk starts from; the paper's
-    is zero).
+    ``above_px`` and ``below_px`` (see :func:`shift_trajectory`) and ``w0`` (the shift the walk starts
+    from; the paper's is zero).
     """
 
     def __init__(self, No: TactileField, X_d: np.ndarray, F_d: np.ndarray, *, affine: bool = False,
@@ -296,8 +296,8 @@ class ForceTracker:
     def replan(self, t: int) -> np.ndarray:
         """Waypoint ``t + 1`` from all readings so far: after :meth:`next_waypoint`, again after each
         reading taken on the way there (the shift still changes by at most ``max_step_m`` in all)."""
-        if len(self.X_run) < self.min_points and t + 1 < self.min_points:
-            return self.X_d[t + 1] + self.w  # the paper: the demonstration's own next point while t < 6
+        if len(self.X_run) < self.min_points:  # the paper: the demonstration's own next point while t < 6
+            return self.X_d[t + 1] + self.w  # (readings taken on the way count too)
         self.A, self.b, self.active = fit_affine(self.No, np.array(self.X_run), np.array(self.F_run),
                                                  min_points=self.min_points, min_force_n=self.min_force_n,
                                                  nominal=np.array(self.P_run), informative_only=self.informative_only,

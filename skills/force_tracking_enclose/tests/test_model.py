@@ -138,7 +138,7 @@ def test_eq4_with_a_dead_band_moves_a_path_where_the_shirt_pulls_far_less(nomina
     assert np.array_equal(w_stay, np.zeros(2))
     _, w_moved, before, after = shift_trajectory(No, soft, np.zeros(2), X_d, F_d, iters=60, above_px=0.3,
                                                  below_px=0.3)
-    assert np.linalg.norm(w_moved) > 0.005 and after < 0.9 * before, (w_moved, before, after)  # measured: 0.83 -> 0.71 px
+    assert np.linalg.norm(w_moved) > 0.005 and after < 0.9 * before, (w_moved, before, after)  # 0.83 -> 0.71 px
 
 
 def closed_loop(tracker: ForceTracker, true_field, F_d: np.ndarray) -> tuple[list[float], int | None]:
