@@ -29,7 +29,7 @@ STATION = "robots/tshirt_hanging/setup.yaml"
 TREE = "trees/hang_tshirt.yaml"
 TOOL = [0.0, 90.0, 0.0]
 GRASPED = "find_and_grasp"  # the tree's step that ends with the shirt held
-LOCK = "cloth_lock"  # the station's grasp lock: a walk of D stops when the shirt slips out of it
+WATCH = "still_pinched"  # the tree's watch on the grasp lock beside its walk: a walk of D stops where it fails
 
 
 def task_tree() -> dict[str, Any]:
@@ -91,6 +91,14 @@ def skill_nodes(node: Any, skill: str) -> list[dict]:
     if isinstance(node, list):
         return [w for c in node for w in skill_nodes(c, skill)]
     return []
+
+
+def watch_node(doc: dict) -> dict:
+    """The tree's watch beside its walk (``still_pinched``), its outputs left to the caller."""
+    watch = skill_node(doc["root"], WATCH)
+    if watch is None or watch.get("skill") != "cloth_held":
+        raise VtbtError(f"{TREE}: no cloth_held node named '{WATCH}' (the watch on the pinch beside the walk)")
+    return {k: v for k, v in watch.items() if k != "outputs"}
 
 
 def walk_nodes(node: Any) -> list[dict]:
@@ -252,7 +260,7 @@ def _along_shifted_demo(ns: argparse.Namespace, walked: dict[str, Any]) -> tuple
     """One episode per shift (the same seed: the same grasp), the path walked with the fixed method
     until its end or the pad's limit - a walk stopped at the limit keeps the points it measured,
     as the paper's region ends where the shear reaches the sensor's limit - or until the shirt slips
-    out of the pinch (a watch on the grasp lock, as in the task tree): an empty pinch reads ~0 px,
+    out of the pinch (the task tree's own watch on the grasp lock): an empty pinch reads ~0 px,
     and D once held 26 such readings past x = -0.30 m, from which N_o learned that drawing the collar
     further out releases its pull, and Eq. 4 shifted stiffer shirts' paths outwards into the limit."""
     from concurrent.futures import ThreadPoolExecutor
@@ -272,6 +280,7 @@ def _along_shifted_demo(ns: argparse.Namespace, walked: dict[str, Any]) -> tuple
         raise VtbtError(f"{ns.demo} was walked in the plane y = {made['walk']['plane_y']:g} m; {TREE} walks in "
                         f"y = {walked['plane_y']:g} m - remake the demonstration (vtbt collect tshirt-demo) or pass --no-demo")
     bb0, steps, tick = _grasp_part(ns.search_z)
+    watch = {**watch_node(task_tree()), "outputs": {"slipped": "{slipped}"}}
 
     def walk(shift: tuple[float, float]) -> dict[str, Any]:
         tree = steps + [
@@ -282,8 +291,7 @@ def _along_shifted_demo(ns: argparse.Namespace, walked: dict[str, Any]) -> tuple
                                 "rpy_deg": TOOL, "timeout_s": 400.0},
                      "inputs": {"x_grasp": "{x_grasp}"},
                      "outputs": {"forces": "{forces}", "trajectory": "{trajectory}"}},
-                    {"skill": "cloth_held", "name": "still_pinched", "outputs": {"slipped": "{slipped}"},
-                     "params": {"pads": [], "locks": [LOCK], "hold_s": 0.0, "timeout_s": 1.0, "watch": True}}],
+                    watch],
                  "success": "one"},
                 {"skill": "log", "name": "stopped",
                  "params": {"message": "walk stopped (limit, blocked or slipped)"}}]},

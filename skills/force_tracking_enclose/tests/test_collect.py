@@ -85,11 +85,14 @@ def test_the_walks_take_the_task_trees_limit_and_plane(tmp_path, monkeypatch):
 
     def fake_run(doc, robot, seed, max_time_s):
         seen.append(collect.skill_node(doc["root"], "walk_shifted"))
+        seen.append(collect.skill_node(doc["root"], "still_pinched"))
         return 0, {"x_grasp": [0.7, -0.03, 0.46], "trajectory": [[0.73, 0.46]], "forces": [[0.5, 0.0]]}, ""
 
     monkeypatch.setattr(collect, "run_tree", fake_run)
     assert collect.collect_field(["--shifts", "0.03,0", "--no-demo", "--out", str(tmp_path / "D.npz")]) == 0
     assert seen[0]["params"]["plane_y"] == 0.021 and seen[0]["params"]["force_limit_px"] == 9.5
+    tree_watch = collect.skill_node(doc["root"], "still_pinched")  # the tree's own watch, writing where D reads it
+    assert seen[1]["params"] == tree_watch["params"] and seen[1]["outputs"] == {"slipped": "{slipped}"}
     del walk["params"]["force_limit_px"]
     tree.write_text(yaml.safe_dump(doc))
     with pytest.raises(VtbtError, match="force_limit_px"):
