@@ -119,7 +119,7 @@ root:
                 outputs: {peak_force_px: "{peak_force_px}", trajectory: "{trajectory}", forces: "{forces}", x_end: "{x_end}"}
               - skill: collar_margin
                 name: margin
-                outputs: {margin_m: "{margin_m}", free_arm_inside: "{free_arm_inside}"}
+                outputs: {margin_m: "{margin_m}", free_arm_inside: "{free_arm_inside}", collar_at_top: "{collar_at_top}"}
               - skill: cloth_held        # a shirt that slips out of the pinch stops the walk there (it would walk on empty)
                 name: still_pinched
                 params: {pads: [], locks: [cloth_lock], hold_s: 0.0, timeout_s: 1.0, watch: true}
@@ -170,7 +170,7 @@ root:
                     outputs: {peak_force_px: "{peak_force_px_2}", trajectory: "{trajectory_2}", forces: "{forces_2}", x_end: "{x_end}"}
                   - skill: collar_margin
                     name: margin_2
-                    outputs: {margin_m: "{margin_m}", free_arm_inside: "{free_arm_inside}"}
+                    outputs: {margin_m: "{margin_m}", free_arm_inside: "{free_arm_inside}", collar_at_top: "{collar_at_top_2}"}
                   - skill: cloth_held
                     name: still_pinched_2
                     params: {pads: [], locks: [cloth_lock], hold_s: 0.0, timeout_s: 1.0, watch: true}

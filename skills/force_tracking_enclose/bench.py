@@ -70,6 +70,7 @@ def run_one(doc: dict, robot: str, seed: int, max_time_s: float = 400.0) -> dict
             "margin_m": bb.get("margin_m"),
             "peak_force_px": max((bb[k] for k in ("peak_force_px", "peak_force_px_2") if bb.get(k) is not None), default=None),
             "free_arm_inside": bb.get("free_arm_inside"), "free_arm_covered": bb.get("free_arm_covered"),
+            "collar_at_top": [bb[k] for k in ("collar_at_top", "collar_at_top_2") if bb.get(k) is not None],
             "walked_again": bb.get("peak_force_px_2") is not None,
             "forces": bb.get("forces", []), "trajectory": bb.get("trajectory", []),
             "forces_2": bb.get("forces_2", []), "trajectory_2": bb.get("trajectory_2", []),
@@ -150,6 +151,14 @@ def _table(results: dict, shirts: list[str], runs: int, limit: float) -> str:
         pk = [r["peak_force_px"] for r in results[s]["proposed"] if r["peak_force_px"] is not None]
         row += f"   {max(pk):.2f} px (limit {limit:g})" if pk else "   -"
         lines.append(row)
+    misses = []
+    for s in shirts:
+        for m in METHODS:
+            seen = [r["collar_at_top"][-1] for r in results[s][m] if not r["success"] and r.get("collar_at_top")]
+            if seen:
+                misses.append(f"  {s} {m}: " + ", ".join(f"{k} {seen.count(k)}" for k in sorted(set(seen))))
+    if misses:
+        lines += ["failed runs, the collar at the top of the last walk (collar_margin's collar_at_top):", *misses]
     return "\n".join(lines)
 
 

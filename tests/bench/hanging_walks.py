@@ -250,7 +250,8 @@ def walk_variant(st: Station, seed: int, name: str, over: dict[str, Any], out: P
         walk = copy.deepcopy(walk_node(st.doc))
         walk["params"].update(over)
         margin = {"skill": "collar_margin", "name": "margin",
-                  "outputs": {"margin_m": "{margin_m}", "free_arm_inside": "{free_arm_inside}"}}
+                  "outputs": {"margin_m": "{margin_m}", "free_arm_inside": "{free_arm_inside}",
+                              "collar_at_top": "{collar_at_top}"}}
         status, failed = st.tick(st.tree([{"name": "walk_and_measure", "parallel": [walk, margin], "success": "one"},
                                           *st.tail]), 420.0)
     t = st.truth()
@@ -263,6 +264,7 @@ def walk_variant(st: Station, seed: int, name: str, over: dict[str, Any], out: P
             "margin_m": get("/margin_m"), "free_arm_inside": get("/free_arm_inside"),
             "peak_force_px": get("/peak_force_px"), "seen_at_the_top": get("/seen_at_the_top"),
             "walked_again": _STORAGE.get("/trajectory_2") is not None, "let_go": st.let_go,
+            "collar_at_top": [_STORAGE[k] for k in ("/collar_at_top", "/collar_at_top_2") if _STORAGE.get(k) is not None],
             **{k: np.asarray(_STORAGE[f"/{k}"], float).round(4).tolist() for k in ("trajectory", "forces")
                if _STORAGE.get(f"/{k}") is not None},  # the (first) walk's path and shear, to plot or compare
             "wall_s": round(time.monotonic() - w0, 1)}
@@ -336,6 +338,7 @@ def table(results: list[dict[str, Any]], header: bool = True) -> str:
                     f"{fmt(r.get('margin_m'), '+.1f', 100.0):>6}cm {fmt(r.get('free_arm_inside'), '.2f'):>7} "
                     f"{fmt(r.get('peak_force_px'), '.1f'):>8}  "
                     f"{'(walked again) ' if r.get('walked_again') else ''}{slipped(r.get('let_go'))}"
+                    f"{'(at the top: ' + ', '.join(r['collar_at_top']) + ') ' if r.get('collar_at_top') else ''}"
                     f"{', '.join(r.get('failed', []))}")
     return "\n".join(rows)
 

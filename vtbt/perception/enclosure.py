@@ -8,7 +8,7 @@ merely lies against the arm, or hangs below it, fails one of the three.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -39,6 +39,7 @@ class ArmEnclosure:
     enclosed: bool
     fraction: float  # of the sampled arm points that are inside the shirt
     hits: dict[str, float]  # per direction: the largest distance to cloth over the points (inf: missed)
+    seen: dict[str, float] = field(default_factory=dict)  # per direction: the part of the points that see cloth
 
 
 def arm_enclosure(vertices: np.ndarray, faces: np.ndarray, centre: np.ndarray, tip: np.ndarray,
@@ -49,6 +50,7 @@ def arm_enclosure(vertices: np.ndarray, faces: np.ndarray, centre: np.ndarray, t
     centre, tip = np.asarray(centre, float), np.asarray(tip, float)
     inside = 0
     worst = {k: 0.0 for k in _DIRECTIONS}
+    seen = {k: 0 for k in _DIRECTIONS}
     for s in samples:
         p = centre + s * (tip - centre)
         dist = {k: ray_hits(p, d, vertices, faces, reach_m) for k, d in _DIRECTIONS.items()}
@@ -57,8 +59,25 @@ def arm_enclosure(vertices: np.ndarray, faces: np.ndarray, centre: np.ndarray, t
         inside += all(np.isfinite(v) for v in dist.values())
         for k, v in dist.items():
             worst[k] = max(worst[k], v)
+            seen[k] += bool(np.isfinite(v))
     frac = inside / len(samples)
-    return ArmEnclosure(frac >= need, frac, worst)
+    return ArmEnclosure(frac >= need, frac, worst, {k: n / len(samples) for k, n in seen.items()})
+
+
+def collar_pass(enclosure: ArmEnclosure, margin_m: float) -> str:
+    """How the held collar passed the free arm, for telling failures apart: ``inside`` (the arm is
+    in the shirt), ``short`` (the collar's end has not passed the tip), ``behind`` or ``in front``
+    (all the cloth by the arm is on one side of it: the collar went past the tip on that side, not
+    round it), ``under`` (cloth on both sides, none above: the collar hangs below the arm) or
+    ``clear`` (no cloth by the arm at all)."""
+    if enclosure.enclosed:
+        return "inside"
+    if margin_m < 0:
+        return "short"
+    front, back = enclosure.seen.get("front", 0.0) > 0, enclosure.seen.get("back", 0.0) > 0
+    if front and back:
+        return "under" if enclosure.seen.get("up", 0.0) == 0 else "partly"
+    return "in front" if front else "behind" if back else "clear"
 
 
 def safety_margin(collar: np.ndarray, tip: np.ndarray, side: int = -1) -> float:

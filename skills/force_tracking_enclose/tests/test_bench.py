@@ -24,15 +24,17 @@ def test_the_bench_tree_is_the_task_tree_with_the_method_and_the_search_height_c
 
 
 def test_table_counts_successes_and_averages_margins_per_method():
-    def run(ok, margin, peak):
-        return {"success": ok, "margin_m": margin, "peak_force_px": peak}
+    def run(ok, margin, peak, top=()):
+        return {"success": ok, "margin_m": margin, "peak_force_px": peak, "collar_at_top": list(top)}
 
-    results = {"medium": {"proposed": [run(True, 0.03, 5.0), run(True, 0.05, 7.5)],
-                          "fixed": [run(False, None, 9.0), run(True, 0.01, 11.0)]}}
+    results = {"medium": {"proposed": [run(True, 0.03, 5.0, ["inside"]), run(True, 0.05, 7.5)],
+                          "fixed": [run(False, None, 9.0, ["short"]), run(True, 0.01, 11.0),
+                                    run(False, 0.02, 8.0, ["behind", "short"])]}}
     text = _table(results, ["medium"], 2, 12.0)
-    row = text.splitlines()[-1].split()
-    assert row[:7] == ["medium", "2/2", "4.0", "cm", "1/2", "1.0", "cm"]
+    row = next(line for line in text.splitlines() if line.startswith("medium")).split()
+    assert row[:7] == ["medium", "2/2", "4.0", "cm", "1/3", "1.5", "cm"]
     assert "7.50 px (limit 12)" in text
+    assert text.splitlines()[-1] == "  medium fixed: short 2"  # the last walk's, failed runs only
 
 
 def test_a_kept_run_is_reused_only_under_the_same_key(tmp_path):
