@@ -31,7 +31,7 @@ from vtbt.bt.registry import register_skill
 from vtbt.errors import VtbtError
 from vtbt.robot.interfaces import Arm, TactileSensor
 
-from .demo import load_demo
+from .demo import anchored, demo_grasp, load_demo
 from .model import ForceTracker
 
 
@@ -81,6 +81,12 @@ class ForceTrackingEnclose(StepwiseSkill):
         "reach": Param("float", 1.0, "the demonstration's path stretched by this along x about the grasp (its shear "
                        "profile kept per waypoint): a walk again that must draw the collar further out than the "
                        "first, where the collar's end lagged the pinch too far to pass the free tip", range=(0.5, 2.0)),
+        "anchor": Param("vec2", [0.0, 0.0], "how much of the distance (x, z) from the demonstration's grasp to "
+                        "this one the path makes up over its first anchor_m: 0, the demonstration's path relative to "
+                        "this grasp; 1, from there on where the demonstration's ran (the hanger does not move with the "
+                        "grasp: a search line 1.25 cm lower otherwise tops out 1.25 cm lower); needs the "
+                        "demonstration's grasp (vtbt collect tshirt-demo records it)"),
+        "anchor_m": Param("float", 0.3, "the path length over which anchor makes up the distance", range=(0.0, None)),
         "affine": Param("bool", False, "Eq. 4 with a full affine M instead of M = I"),
         "min_force_px": Param("float", 0.2, "tracking: Eq. 3 starts once 6 readings exceed this (the paper: 0.2)",
                               range=(0.0, None)),
@@ -146,6 +152,11 @@ class ForceTrackingEnclose(StepwiseSkill):
         self._parts()
         self.X_d, self.F_d = load_demo(self.p["demo"])
         self.X_d = self.X_d * np.array([self.p["reach"], 1.0])
+        anchor = np.asarray(self.p["anchor"], float)
+        self.demo_grasp = demo_grasp(self.p["demo"]) if anchor.any() else None
+        if anchor.any() and self.demo_grasp is None:
+            raise VtbtError(f"node '{self.name}' (force_tracking_enclose): anchor needs the demonstration's grasp, "
+                            f"which {self.p['demo']} does not record (x_grasp)")
         self.field = None
         if self.p["method"] == "tracking":
             if not self.p["field"]:
@@ -189,26 +200,30 @@ class ForceTrackingEnclose(StepwiseSkill):
     # -- the three ways of choosing the next waypoint -------------------------------------------
     def steps(self) -> Iterator[None]:
         self.origin = np.asarray(self.read("x_grasp"), float)
+        X_d = self.X_d
+        if self.demo_grasp is not None:
+            X_d = anchored(X_d, (self.demo_grasp - self.origin[[0, 2]]) * np.asarray(self.p["anchor"], float),
+                           self.p["anchor_m"])
         method = self.p["method"]
-        tracker = ForceTracker(self.field, self.X_d, self.F_d, **tracker_options(self.p)) if method == "tracking" else None
+        tracker = ForceTracker(self.field, X_d, self.F_d, **tracker_options(self.p)) if method == "tracking" else None
         offset = np.asarray(self.p["offset_m"], float) if method != "gradient" else np.zeros(2)
-        x = self.X_d[0] + offset
+        x = X_d[0] + offset
         w = np.zeros(2)
-        for t in range(len(self.X_d)):
+        for t in range(len(X_d)):
             yield from self._go(x)
             self._record(x)
             if t == 0:
                 self.base = self.F - self.F_d[0] if self.p["rebase"] else np.zeros(2)
-            if t + 1 == len(self.X_d):
+            if t + 1 == len(X_d):
                 break
             if method == "fixed":
-                x = self.X_d[t + 1] + offset
+                x = X_d[t + 1] + offset
             elif method == "tracking":
                 x = yield from self._approach(tracker, t, x, tracker.next_waypoint(t, x, self.F - self.base))
             else:
                 target = yield from self._gradient_step(x, self.F_d[t + 1])
-                w = w + np.clip(target - self.X_d[t + 1] - w, -0.02, 0.02)  # no more than 2 cm a step
-                x = self.X_d[t + 1] + w
+                w = w + np.clip(target - X_d[t + 1] - w, -0.02, 0.02)  # no more than 2 cm a step
+                x = X_d[t + 1] + w
 
     def _approach(self, tracker: ForceTracker, t: int, x: np.ndarray, target: np.ndarray) -> Iterator[Any]:
         """Walk from ``x`` towards waypoint ``t + 1`` in pieces while the shear rises fast (rise_px):

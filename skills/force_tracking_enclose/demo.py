@@ -10,6 +10,7 @@ Two forms on disk:
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import numpy as np
@@ -66,3 +67,37 @@ def load_demo(path: str) -> tuple[np.ndarray, np.ndarray]:
     if X.ndim != 2 or X.shape[1] != 2 or F.shape != X.shape or len(X) < 2:
         raise VtbtError(f"{f}: X_d and F_d must both be T x 2 with T >= 2 (got {X.shape}, {F.shape})")
     return X, F
+
+
+def demo_grasp(path: str) -> np.ndarray | None:
+    """Where the demonstration's shirt was grasped (world x, z; m), as its file records it (a path
+    file may say so with ``x_grasp: [x, y, z]``); None where it does not."""
+    f = resolve(path)
+    try:
+        if f.suffix in (".yaml", ".yml"):
+            import yaml
+
+            doc = yaml.safe_load(f.read_text())
+            g = doc.get("x_grasp") if isinstance(doc, dict) else None
+        else:
+            with np.load(f, allow_pickle=False) as z:
+                g = json.loads(str(z["meta"])).get("x_grasp") if "meta" in z.files else None
+    except (OSError, ValueError, KeyError, AttributeError) as e:
+        raise VtbtError(f"{f}: cannot read where the demonstration was grasped: {e}") from None
+    if g is None:
+        return None
+    g = np.asarray(g, float)
+    if g.shape != (3,):
+        raise VtbtError(f"{f}: x_grasp must be [x, y, z] (m), got {g.tolist()}")
+    return g[[0, 2]]
+
+
+def anchored(X: np.ndarray, gap: np.ndarray, over_m: float) -> np.ndarray:
+    """The path from a grasp ``gap`` (world x, z; m) short of where it would have to be to walk the
+    demonstration's path where that ran: it starts at this grasp and makes the gap up linearly in
+    path length over its first ``over_m``, then runs ``gap`` beside the path relative to this grasp.
+    The hanger does not move with the grasp: a search line moved up or down (the paper's Fig. 8)
+    would otherwise carry the whole path past the free tip that much lower."""
+    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(X, axis=0), axis=1))])
+    ramp = np.clip(s / over_m, 0.0, 1.0) if over_m > 0 else np.ones_like(s)
+    return X + ramp[:, None] * np.asarray(gap, float)[None, :]

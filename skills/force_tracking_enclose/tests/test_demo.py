@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from skills.force_tracking_enclose.demo import load_demo, resample
+from skills.force_tracking_enclose.demo import anchored, demo_grasp, load_demo, resample
 from vtbt.errors import VtbtError
 
 
@@ -47,3 +47,18 @@ def test_tree_without_a_demo_is_rejected_at_load(tmp_path):
     (tmp_path / "t.yaml").write_text("root:\n  skill: force_tracking_enclose\n  params: {method: fixed}\n")
     diags = validate_files([str(tmp_path / "t.yaml")])
     assert any("demo" in str(d) for d in diags), diags
+
+
+def test_anchored_makes_up_the_gap_to_the_demonstrations_path_over_its_first_stretch(tmp_path):
+    X = resample(np.array([[0.0, 0.0], [-0.2, 0.0], [-0.2, 0.1]]), 0.01)
+    gap = np.array([-0.04, 0.01])
+    Y = anchored(X, gap, 0.1)
+    assert np.allclose(Y[0], X[0]) and np.allclose(Y[10:], X[10:] + gap)  # 10 cm in: beside it by the gap
+    assert np.allclose(Y[5], X[5] + gap / 2)  # linearly in path length
+    assert np.allclose(anchored(X, gap, 0.0), X + gap)
+    assert np.allclose(demo_grasp("skills/force_tracking_enclose/data/demo_medium.npz"), [0.715, 0.46])  # recorded
+    (tmp_path / "p.yaml").write_text("waypoints_m: [[0, 0], [0.1, 0]]\nx_grasp: [0.7, 0.46]\n")
+    with pytest.raises(VtbtError, match=r"p.yaml: x_grasp must be \[x, y, z\]"):
+        demo_grasp(str(tmp_path / "p.yaml"))
+    (tmp_path / "q.yaml").write_text("waypoints_m: [[0, 0], [0.1, 0]]\n")
+    assert demo_grasp(str(tmp_path / "q.yaml")) is None

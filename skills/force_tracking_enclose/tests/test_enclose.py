@@ -105,6 +105,33 @@ def test_fixed_with_an_offset_or_reach_walks_the_moved_path(offset, reach, tmp_p
     assert np.abs(traj - (np.array(GRASP)[[0, 2]] + X_d * [reach, 1.0] + offset)).max() < 0.003
 
 
+def test_an_anchored_walk_starts_at_its_grasp_and_then_runs_where_the_demonstration_ran(tmp_path, vtbt_harness):
+    """The search line 1 cm higher than the demonstration's and the edge 2 cm further along: anchored
+    in z only, the path makes the height up over its first 4 cm, then runs at the demonstration's
+    heights (the hanger does not move with the grasp), still relative to this grasp along x."""
+    demo_grasp = np.array([GRASP[0] - 0.02, 0.0, GRASP[2] - 0.01])
+    (tmp_path / "path.yaml").write_text(PATH + f"x_grasp: {demo_grasp.tolist()}\n")
+    res = vtbt_harness.run_tree(grasp_then(enclose("fixed", str(tmp_path / "path.yaml"), anchor=[0.0, 1.0],
+                                                   anchor_m=0.04)),
+                                robot=strip_setup(tmp_path / "s", 2e5), max_time_s=60)
+    assert res.status == "SUCCESS", res.reason
+    from skills.force_tracking_enclose.demo import load_demo
+
+    X_d, _ = load_demo(str(tmp_path / "path.yaml"))
+    traj = np.array(res.outputs["trajectory"])
+    assert np.abs(traj[0] - np.array(GRASP)[[0, 2]]).max() < 0.003  # from this grasp
+    late = np.linalg.norm(X_d, axis=1) > 0.045  # past the first 4 cm
+    want = np.array(GRASP)[[0, 2]] + X_d[late] + [0.0, -0.01]
+    assert late.sum() >= 4 and np.abs(traj[late] - want).max() < 0.003
+    (tmp_path / "bare.yaml").write_text(PATH)
+    from vtbt.errors import VtbtError
+
+    tree = {"tree": "t", "blackboard": {"grasp": GRASP},
+            "root": {**enclose("fixed", str(tmp_path / "bare.yaml"), anchor=[0.0, 1.0]), "name": "anchored"}}
+    with pytest.raises(VtbtError, match=r"node 'anchored'.*anchor needs the demonstration's grasp"):
+        vtbt_harness.run_tree(tree, robot=strip_setup(tmp_path / "s2", 2e5), max_time_s=5)
+
+
 def test_force_limit_stops_the_arm_and_fails(tmp_path, vtbt_harness):
     (tmp_path / "path.yaml").write_text(PATH)
     res = vtbt_harness.run_tree(grasp_then(enclose("fixed", str(tmp_path / "path.yaml"), force_limit_px=1.5)),
