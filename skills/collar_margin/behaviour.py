@@ -7,11 +7,12 @@ It is a measurement, not a control: run it beside the enclosing motion (``parall
 ``height_m`` (default: the free tip's height). From then on, every tick, it also writes
 ``free_arm_inside``: how much of the free arm is already inside the shirt the gripper still holds
 (:func:`vtbt.perception.enclosure.arm_enclosure`); when the walk ends and halts it, that is the
-shirt as it is let go. ``collar_at_top`` says how the collar passed the free arm when the tool was
-highest (:func:`vtbt.perception.enclosure.collar_pass`: inside, short, behind, in front, ...),
-which tells a walk that fell short from one that took the collar past the tip on the wrong side. Measured on four runs of the medium shirt: the two that hung had the arm
-inside from the moment the collar passed the tip to the release, the two that failed never. It
-costs ~5 ms a tick (the verify test's ray casts). Ground truth only (simulation, or motion capture).
+shirt as it is let go. Measured on four runs of the medium shirt: the two that hung had the arm
+inside from the moment the collar passed the tip to the release, the two that failed never.
+``collar_at_top`` says how the collar passed the free arm when the tool was highest
+(:func:`vtbt.perception.enclosure.collar_pass`: inside, short, behind, in front, ...): it tells a
+walk that fell short from one that took the collar past the tip on the wrong side. It costs ~5 ms
+a tick (the verify test's ray casts). Ground truth only (simulation, or motion capture).
 """
 
 from __future__ import annotations

@@ -158,7 +158,7 @@ def _table(results: dict, shirts: list[str], runs: int, limit: float) -> str:
             if seen:
                 misses.append(f"  {s} {m}: " + ", ".join(f"{k} {seen.count(k)}" for k in sorted(set(seen))))
     if misses:
-        lines += ["failed runs, the collar at the top of the last walk (collar_margin's collar_at_top):", *misses]
+        lines += ["failed runs, the collar at the top of the last walk that rose to the tip (collar_at_top):", *misses]
     return "\n".join(lines)
 
 

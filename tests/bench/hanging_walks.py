@@ -264,7 +264,8 @@ def walk_variant(st: Station, seed: int, name: str, over: dict[str, Any], out: P
             "margin_m": get("/margin_m"), "free_arm_inside": get("/free_arm_inside"),
             "peak_force_px": get("/peak_force_px"), "seen_at_the_top": get("/seen_at_the_top"),
             "walked_again": _STORAGE.get("/trajectory_2") is not None, "let_go": st.let_go,
-            "collar_at_top": [_STORAGE[k] for k in ("/collar_at_top", "/collar_at_top_2") if _STORAGE.get(k) is not None],
+            "collar_at_top": [_STORAGE[k] for k in ("/collar_at_top", "/collar_at_top_2")
+                              if _STORAGE.get(k) is not None],
             **{k: np.asarray(_STORAGE[f"/{k}"], float).round(4).tolist() for k in ("trajectory", "forces")
                if _STORAGE.get(f"/{k}") is not None},  # the (first) walk's path and shear, to plot or compare
             "wall_s": round(time.monotonic() - w0, 1)}
