@@ -152,9 +152,9 @@ class ForceTrackingEnclose(StepwiseSkill):
         self._parts()
         self.X_d, self.F_d = load_demo(self.p["demo"])
         self.X_d = self.X_d * np.array([self.p["reach"], 1.0])
-        anchor = np.asarray(self.p["anchor"], float)
-        self.demo_grasp = demo_grasp(self.p["demo"]) if anchor.any() else None
-        if anchor.any() and self.demo_grasp is None:
+        self.anchor = np.asarray(self.p["anchor"], float)
+        self.demo_grasp = demo_grasp(self.p["demo"]) if self.anchor.any() else None
+        if self.anchor.any() and self.demo_grasp is None:
             raise VtbtError(f"node '{self.name}' (force_tracking_enclose): anchor needs the demonstration's grasp, "
                             f"which {self.p['demo']} does not record (x_grasp)")
         self.field = None
@@ -202,8 +202,7 @@ class ForceTrackingEnclose(StepwiseSkill):
         self.origin = np.asarray(self.read("x_grasp"), float)
         X_d = self.X_d
         if self.demo_grasp is not None:
-            X_d = anchored(X_d, (self.demo_grasp - self.origin[[0, 2]]) * np.asarray(self.p["anchor"], float),
-                           self.p["anchor_m"])
+            X_d = anchored(X_d, (self.demo_grasp - self.origin[[0, 2]]) * self.anchor, self.p["anchor_m"])
         method = self.p["method"]
         tracker = ForceTracker(self.field, X_d, self.F_d, **tracker_options(self.p)) if method == "tracking" else None
         offset = np.asarray(self.p["offset_m"], float) if method != "gradient" else np.zeros(2)

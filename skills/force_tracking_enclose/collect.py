@@ -265,13 +265,12 @@ def _along_shifted_demo(ns: argparse.Namespace, walked: dict[str, Any]) -> tuple
     further out releases its pull, and Eq. 4 shifted stiffer shirts' paths outwards into the limit."""
     from concurrent.futures import ThreadPoolExecutor
 
-    from .demo import load_demo, resolve
+    from .demo import demo_meta, load_demo
 
     shifts = _shifts(ns.shifts)
     load_demo(ns.demo)  # fail now, not after the first walk
     if not ns.no_demo:  # its samples stand for the zero shift only if it was made the same way
-        with np.load(resolve(ns.demo), allow_pickle=False) as z:
-            made = json.loads(str(z["meta"])) if "meta" in z.files else {}
+        made = demo_meta(ns.demo)
         if (made.get("seed"), made.get("robot")) != (ns.seed, ns.robot) or ns.search_z is not None:
             raise VtbtError(f"{ns.demo} was made with seed {made.get('seed')} on {made.get('robot')}; this D is for "
                             f"seed {ns.seed} on {ns.robot}{' at another search height' if ns.search_z is not None else ''}"

@@ -69,26 +69,32 @@ def load_demo(path: str) -> tuple[np.ndarray, np.ndarray]:
     return X, F
 
 
-def demo_grasp(path: str) -> np.ndarray | None:
-    """Where the demonstration's shirt was grasped (world x, z; m), as its file records it (a path
-    file may say so with ``x_grasp: [x, y, z]``); None where it does not."""
+def demo_meta(path: str) -> dict:
+    """What a demonstration file records of how it was made (the ``meta`` of a recorded one: command,
+    robot, seed, walk, x_grasp; a path file's own keys); empty where it records nothing."""
+    import yaml
+
     f = resolve(path)
     try:
         if f.suffix in (".yaml", ".yml"):
-            import yaml
-
             doc = yaml.safe_load(f.read_text())
-            g = doc.get("x_grasp") if isinstance(doc, dict) else None
         else:
             with np.load(f, allow_pickle=False) as z:
-                g = json.loads(str(z["meta"])).get("x_grasp") if "meta" in z.files else None
-    except (OSError, ValueError, KeyError, AttributeError) as e:
-        raise VtbtError(f"{f}: cannot read where the demonstration was grasped: {e}") from None
+                doc = json.loads(str(z["meta"])) if "meta" in z.files else {}
+    except (OSError, ValueError, KeyError, yaml.YAMLError) as e:
+        raise VtbtError(f"{f}: cannot read how the demonstration was made: {e}") from None
+    return doc if isinstance(doc, dict) else {}
+
+
+def demo_grasp(path: str) -> np.ndarray | None:
+    """Where the demonstration's shirt was grasped (world x, z; m), as its file records it (a path
+    file may say so with ``x_grasp: [x, y, z]``); None where it does not."""
+    g = demo_meta(path).get("x_grasp")
     if g is None:
         return None
     g = np.asarray(g, float)
     if g.shape != (3,):
-        raise VtbtError(f"{f}: x_grasp must be [x, y, z] (m), got {g.tolist()}")
+        raise VtbtError(f"{resolve(path)}: x_grasp must be [x, y, z] (m), got {g.tolist()}")
     return g[[0, 2]]
 
 

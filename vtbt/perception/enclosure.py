@@ -8,7 +8,7 @@ merely lies against the arm, or hangs below it, fails one of the three.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -39,7 +39,7 @@ class ArmEnclosure:
     enclosed: bool
     fraction: float  # of the sampled arm points that are inside the shirt
     hits: dict[str, float]  # per direction: the largest distance to cloth over the points (inf: missed)
-    seen: dict[str, float] = field(default_factory=dict)  # per direction: the part of the points that see cloth
+    seen: dict[str, float]  # per direction: the part of the points that see cloth
 
 
 def arm_enclosure(vertices: np.ndarray, faces: np.ndarray, centre: np.ndarray, tip: np.ndarray,
@@ -68,15 +68,15 @@ def collar_pass(enclosure: ArmEnclosure, margin_m: float) -> str:
     """How the held collar passed the free arm, for telling failures apart: ``inside`` (the arm is
     in the shirt), ``short`` (the collar's end has not passed the tip), ``behind`` or ``in front``
     (all the cloth by the arm is on one side of it: the collar went past the tip on that side, not
-    round it), ``under`` (cloth on both sides, none above: the collar hangs below the arm) or
-    ``clear`` (no cloth by the arm at all)."""
+    round it), ``under`` (cloth on both sides, none above: the collar hangs below the arm),
+    ``partly`` (cloth all round too little of the arm) or ``clear`` (no cloth by the arm at all)."""
     if enclosure.enclosed:
         return "inside"
     if margin_m < 0:
         return "short"
-    front, back = enclosure.seen.get("front", 0.0) > 0, enclosure.seen.get("back", 0.0) > 0
+    front, back = enclosure.seen["front"] > 0, enclosure.seen["back"] > 0
     if front and back:
-        return "under" if enclosure.seen.get("up", 0.0) == 0 else "partly"
+        return "under" if enclosure.seen["up"] == 0 else "partly"
     return "in front" if front else "behind" if back else "clear"
 
 
