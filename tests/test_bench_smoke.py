@@ -87,6 +87,28 @@ def test_hanging_walks_bench_checks_its_variants_file(tmp_path, capsys):
     assert walks.grasp_changes(["search.grasp_offset_m=0.005", "search.force_n=8"]) == {
         "search": {"grasp_offset_m": 0.005, "force_n": 8}}
     assert not (tmp_path / "out").exists()
+    # --bench-runs: a bench run's own seed and search line, so not with --seeds or --search-z
+    for extra in (["--seeds", "3"], ["--search-z", "0.45"]):
+        assert walks.main(["--bench-runs", "3", *extra, "--out", str(tmp_path / "out")]) == 2
+        assert "without --seeds or --search-z" in capsys.readouterr().err
+    assert not (tmp_path / "out").exists()
+
+
+def test_a_forked_bench_run_grasps_on_the_bench_runs_search_line():
+    """hanging_walks.py --bench-runs K searches where vtbt bench hanging's run K does."""
+    from skills.force_tracking_enclose.bench import run_search_dz, tree_for
+    from skills.force_tracking_enclose.collect import SEARCH_LINE, _grasp_part, task_tree
+
+    doc = task_tree()
+    heights = set()
+    for k in range(10):
+        dz = run_search_dz(k)
+        assert abs(dz) <= 0.02
+        bench = tree_for(doc, "tracking", dz)["blackboard"]
+        forked = _grasp_part(None, dz)[0]
+        assert all(forked[key] == bench[key] for key in SEARCH_LINE if key in bench), k
+        heights.add(forked["search_left"][2])
+    assert len(heights) == 10 and _grasp_part(None, run_search_dz(3))[0]["search_left"][2] == 0.4475  # the note's run 3
 
 
 def test_hanging_walks_bench_names_each_failure_and_why_also_those_recovered_from():

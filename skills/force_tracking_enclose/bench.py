@@ -48,6 +48,12 @@ def _setup(shirt: str) -> str:
     return "robots/tshirt_hanging/" + ("setup.yaml" if shirt == "medium" else f"{shirt}.yaml")
 
 
+def run_search_dz(run: int, jitter: float = 0.02) -> float:
+    """How far run ``run`` of the bench moves the search line (m): the same for every shirt and
+    method, and for tests/bench/hanging_walks.py --bench-runs, which forks that run's grasp."""
+    return float(np.random.default_rng(1000 + run).uniform(-jitter, jitter))
+
+
 def tree_for(doc: dict, method: str, search_dz: float) -> dict:
     """The task tree with the enclosing method chosen and the search line moved by ``search_dz``."""
     doc = copy.deepcopy(doc)
@@ -217,7 +223,7 @@ def bench_hanging(argv: list[str]) -> int:
     jobs = []
     for s in ns.shirts:
         for k in range(ns.runs):
-            dz = float(np.random.default_rng(1000 + k).uniform(-ns.jitter, ns.jitter))
+            dz = run_search_dz(k, ns.jitter)
             for m, method in METHODS.items():
                 jobs.append((s, m, k, dz, tree_for(doc, method, dz)))
     results: dict[str, dict[str, list]] = {s: {m: [None] * ns.runs for m in METHODS} for s in ns.shirts}

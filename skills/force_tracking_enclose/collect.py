@@ -41,11 +41,13 @@ def task_tree() -> dict[str, Any]:
     return yaml.safe_load(resolve(TREE).read_text())
 
 
-def _grasp_part(search_z: float | None) -> tuple[dict[str, Any], list[dict[str, Any]], dict[str, Any]]:
+def _grasp_part(search_z: float | None, search_dz: float = 0.0) -> tuple[dict[str, Any], list[dict[str, Any]],
+                                                                         dict[str, Any]]:
     """The hanging tree's own first steps, up to the felt grasp (``find_and_grasp``; its blackboard
     and tick rate too: the cloth is chaotic enough that another tick rate gives another grasp), so
     that the demonstration and D start from the grasp the task itself makes; ``search_z`` moves
-    the search line (and the ready pose) to another height."""
+    the search line (and the ready pose) to another height, ``search_dz`` by that much (as the bench
+    moves it)."""
     doc = task_tree()
     steps = doc["root"]["sequence"]
     names = [st.get("name") for st in steps]
@@ -54,6 +56,8 @@ def _grasp_part(search_z: float | None) -> tuple[dict[str, Any], list[dict[str, 
     bb = dict(doc.get("blackboard", {}))
     if search_z is not None:
         bb = search_line_moved(bb, lambda z: float(search_z))
+    if search_dz:
+        bb = search_line_moved(bb, lambda z: round(z + search_dz, 4))
     tick = {"tick_hz": doc["tick_hz"]} if "tick_hz" in doc else {}
     return bb, steps[: names.index(GRASPED) + 1], tick
 

@@ -24,6 +24,9 @@ included), and a variant maps skill node names to the params it changes in them,
     shipped: {}
     reach_again: {walk_2: {reach: 1.15, offset_m: [0.0, 0.0], plane_y: 0.0}}
 
+``--bench-runs 2 3`` forks the grasps of ``vtbt bench hanging``'s runs 2 and 3 (each run's seed and
+search line), so that a variant is compared on the bench's own jittered grasps.
+
 A fork costs ~1.5 min of a core on the medium shirt, the grasp ~1.5 min once per seed.
 """
 
@@ -122,14 +125,14 @@ class Station:
     """The hanging tree's document and one backend, ticked by hand so that it can be forked."""
 
     def __init__(self, robot: str, search_z: float | None = None, trace: bool = False,
-                 grasp_params: dict[str, dict[str, Any]] | None = None):
+                 grasp_params: dict[str, dict[str, Any]] | None = None, search_dz: float = 0.0):
         import skills  # noqa: F401 - register the skills
         from skills.force_tracking_enclose.collect import _grasp_part, skill_node, task_tree
         from vtbt.backends.mujoco.backend import MujocoBackend
 
         # the tree's own first steps up to the felt grasp (and its blackboard, search line moved), as
         # the demonstration and D take them
-        bb, self.grasp_steps, _ = _grasp_part(search_z)
+        bb, self.grasp_steps, _ = _grasp_part(search_z, search_dz)
         for node_name, params in (grasp_params or {}).items():  # checked by grasp_changes()
             node = skill_node(self.grasp_steps, node_name)
             node["params"] = {**node.get("params", {}), **params}
@@ -273,10 +276,10 @@ def walk_variant(st: Station, seed: int, name: str, over: dict[str, Any], out: P
 
 def run_seed(robot: str, seed: int, variants: dict[str, dict[str, Any]], jobs: int, out: Path,
              trace: bool, search_z: float | None = None, rest: bool = False,
-             grasp_params: dict[str, dict[str, Any]] | None = None) -> list[dict[str, Any]]:
+             grasp_params: dict[str, dict[str, Any]] | None = None, search_dz: float = 0.0) -> list[dict[str, Any]]:
     from vtbt.bt.skill import _STORAGE
 
-    st = Station(robot, search_z, trace, grasp_params)
+    st = Station(robot, search_z, trace, grasp_params, search_dz)
     st.backend.start(seed)
     _STORAGE.clear()
     status, failed = st.tick(st.tree(st.grasp_steps), 300.0)
@@ -351,10 +354,13 @@ def main(argv: list[str] | None = None) -> int:
 
     ap = argparse.ArgumentParser(prog="tests/bench/hanging_walks.py", description=__doc__.split("\n\n")[0])
     ap.add_argument("--robot", default=STATION, help="the hanging station (default: the medium shirt)")
-    ap.add_argument("--seeds", type=int, nargs="+", default=[0])
+    ap.add_argument("--seeds", type=int, nargs="+", default=None, help="default: 0")
     ap.add_argument("--variants", help="YAML: variant name -> the walk's params it changes (default: the tree's "
                                        "walk and the fixed-position one)")
     ap.add_argument("--search-z", type=float, default=None, help="height of the grasp search line (m; default: the tree's)")
+    ap.add_argument("--bench-runs", type=int, nargs="+", default=None, metavar="K",
+                    help="instead of --seeds / --search-z: run K of vtbt bench hanging (its seed, its search line "
+                         "moved as the bench moves it, +-2 cm)")
     ap.add_argument("--jobs", type=int, default=2, help="walks simulated at once")
     ap.add_argument("--out", default="bench/hanging_walks", help="results.json (and --trace files) go here")
     ap.add_argument("--trace", action="store_true", help="keep the cloth and tool every second of each walk")
@@ -364,6 +370,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--rest", action="store_true", help="run all the tree does after the grasp (camera watch, walk "
                                                         "again); variants: skill node name -> params")
     ns = ap.parse_args(argv)
+    if ns.bench_runs is not None and (ns.search_z is not None or ns.seeds is not None):
+        print("error: --bench-runs sets each run's seed and search line: give it without --seeds or --search-z",
+              file=sys.stderr)
+        return 2
     try:
         variants = load_variants(ns.variants, set(ForceTrackingEnclose.params), ns.rest)
         grasp = grasp_changes(ns.grasp_param)
@@ -375,7 +385,14 @@ def main(argv: list[str] | None = None) -> int:
     out = Path(ns.out)
     out.mkdir(parents=True, exist_ok=True)
     results: list[dict[str, Any]] = []
-    for seed in ns.seeds:
+    if ns.bench_runs is not None:
+        from skills.force_tracking_enclose.bench import run_search_dz
+
+        for k in ns.bench_runs:
+            dz = run_search_dz(k)
+            print(f"bench run {k}: seed {k}, search line moved {100 * dz:+.2f} cm", flush=True)
+            results += run_seed(ns.robot, k, variants, max(1, ns.jobs), out, ns.trace, None, ns.rest, grasp, dz)
+    for seed in (ns.seeds or [0]) if ns.bench_runs is None else []:
         results += run_seed(ns.robot, seed, variants, max(1, ns.jobs), out, ns.trace, ns.search_z, ns.rest, grasp)
     print(table(results))
     write_atomic(out / "results.json", lambda tmp: Path(tmp).write_text(json.dumps(
