@@ -384,16 +384,17 @@ def main(argv: list[str] | None = None) -> int:
     os.environ["LP_NUM_THREADS"] = "0"  # llvmpipe's render threads do not survive fork(): render in the caller's
     out = Path(ns.out)
     out.mkdir(parents=True, exist_ok=True)
-    results: list[dict[str, Any]] = []
-    if ns.bench_runs is not None:
+    if ns.bench_runs is not None:  # (seed, search height, search line's move) per run
         from skills.force_tracking_enclose.bench import run_search_dz
 
-        for k in ns.bench_runs:
-            dz = run_search_dz(k)
-            print(f"bench run {k}: seed {k}, search line moved {100 * dz:+.2f} cm", flush=True)
-            results += run_seed(ns.robot, k, variants, max(1, ns.jobs), out, ns.trace, None, ns.rest, grasp, dz)
-    for seed in (ns.seeds or [0]) if ns.bench_runs is None else []:
-        results += run_seed(ns.robot, seed, variants, max(1, ns.jobs), out, ns.trace, ns.search_z, ns.rest, grasp)
+        runs = [(k, None, run_search_dz(k)) for k in ns.bench_runs]
+    else:
+        runs = [(seed, ns.search_z, 0.0) for seed in ns.seeds or [0]]
+    results: list[dict[str, Any]] = []
+    for seed, search_z, dz in runs:
+        if ns.bench_runs is not None:
+            print(f"bench run {seed}: seed {seed}, search line moved {100 * dz:+.2f} cm", flush=True)
+        results += run_seed(ns.robot, seed, variants, max(1, ns.jobs), out, ns.trace, search_z, ns.rest, grasp, dz)
     print(table(results))
     write_atomic(out / "results.json", lambda tmp: Path(tmp).write_text(json.dumps(
         {"command": "tests/bench/hanging_walks.py " + " ".join(argv if argv is not None else sys.argv[1:]),
