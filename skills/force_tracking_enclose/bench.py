@@ -36,7 +36,7 @@ import numpy as np
 from vtbt.commands import register_command
 from vtbt.errors import VtbtError
 
-from .collect import run_tree, search_line_moved, task_tree, walk_node, walk_nodes, write_atomic
+from .collect import run_tree, search_line_raised, task_tree, walk_node, walk_nodes, write_atomic
 from .demo import resolve
 
 SHIRTS = ["medium", "soft_small", "soft_large", "stiff_small", "stiff_large"]
@@ -48,7 +48,10 @@ def _setup(shirt: str) -> str:
     return "robots/tshirt_hanging/" + ("setup.yaml" if shirt == "medium" else f"{shirt}.yaml")
 
 
-def run_search_dz(run: int, jitter: float = 0.02) -> float:
+JITTER_M = 0.02  # the search line's height is jittered by up to this either way (the paper's Fig. 8: 2 cm)
+
+
+def run_search_dz(run: int, jitter: float = JITTER_M) -> float:
     """How far run ``run`` of the bench moves the search line (m): the same for every shirt and
     method, and for tests/bench/hanging_walks.py --bench-runs, which forks that run's grasp."""
     return float(np.random.default_rng(1000 + run).uniform(-jitter, jitter))
@@ -59,7 +62,7 @@ def tree_for(doc: dict, method: str, search_dz: float) -> dict:
     doc = copy.deepcopy(doc)
     for walk in walk_nodes(doc):  # the walk and, after a miss, the walk again
         walk["params"] = {**walk.get("params", {}), "method": method}
-    doc["blackboard"] = search_line_moved(doc.get("blackboard", {}), lambda z: round(z + search_dz, 4))
+    doc["blackboard"] = search_line_raised(doc.get("blackboard", {}), search_dz)
     return doc
 
 
@@ -202,7 +205,7 @@ def bench_hanging(argv: list[str]) -> int:
     ap = argparse.ArgumentParser(prog="vtbt bench hanging")
     ap.add_argument("--runs", type=int, default=10, help="runs per shirt and method (the paper: 10)")
     ap.add_argument("--shirts", nargs="*", default=SHIRTS, choices=SHIRTS)
-    ap.add_argument("--jitter", type=float, default=0.02, help="search-line height jitter, +- m (Fig. 8)")
+    ap.add_argument("--jitter", type=float, default=JITTER_M, help="search-line height jitter, +- m (Fig. 8)")
     ap.add_argument("--jobs", type=int, default=2, help="runs simulated at once")
     ap.add_argument("--out", default="bench/hanging", help="folder for results.json, table1.txt, fig10_*.png")
     ns = ap.parse_args(argv)

@@ -57,7 +57,7 @@ def _grasp_part(search_z: float | None, search_dz: float = 0.0) -> tuple[dict[st
     if search_z is not None:
         bb = search_line_moved(bb, lambda z: float(search_z))
     if search_dz:
-        bb = search_line_moved(bb, lambda z: round(z + search_dz, 4))
+        bb = search_line_raised(bb, search_dz)
     tick = {"tick_hz": doc["tick_hz"]} if "tick_hz" in doc else {}
     return bb, steps[: names.index(GRASPED) + 1], tick
 
@@ -126,6 +126,11 @@ SEARCH_LINE = ("ready", "search_left", "search_right", "wide_left", "wide_right"
 def search_line_moved(bb: dict[str, Any], height: Any) -> dict[str, Any]:
     """The tree's blackboard with each search-line pose (and the ready pose) at ``height(z)``."""
     return {**bb, **{k: [bb[k][0], bb[k][1], height(bb[k][2])] for k in SEARCH_LINE if k in bb}}
+
+
+def search_line_raised(bb: dict[str, Any], dz: float) -> dict[str, Any]:
+    """The search line moved up by ``dz`` (m; to 0.1 mm), as the bench jitters it and its forks repeat it."""
+    return search_line_moved(bb, lambda z: round(z + dz, 4))
 
 
 def run_tree(doc: dict[str, Any], robot: str, seed: int, max_time_s: float) -> tuple[int, dict[str, Any], str]:
