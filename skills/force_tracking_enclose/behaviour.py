@@ -31,12 +31,20 @@ from vtbt.bt.registry import register_skill
 from vtbt.errors import VtbtError
 from vtbt.robot.interfaces import Arm, TactileSensor
 
-from .demo import anchored, demo_grasp, load_demo
+from .demo import anchored, demo_grasp, demo_meta, load_demo, shear_source
 from .model import ForceTracker
 
 
-def plane_force(frame: Any) -> np.ndarray:
-    """The paper's shear proxy: mean marker displacement (px), in the pad image's (u, v) axes."""
+SHEAR_SOURCES = ("markers", "sensor")
+
+
+def plane_force(frame: Any, source: str = "markers") -> np.ndarray:
+    """The shear the walk tracks, in the pad image's (u, v) axes: the paper's proxy, the mean marker
+    displacement (px), or the sensor's own shear force estimate (N). The mean under-reads once
+    markers reach their displacement limit, as they do where the shirt covers little of the gel
+    (measured on the bench's run 0: 7.1 px against 11.8 N one waypoint before the shirt slipped out)."""
+    if source == "sensor":
+        return np.asarray(frame.shear_force_n, float)
     return np.asarray(frame.marker_disp_px, float).mean(axis=0)
 
 
@@ -127,7 +135,11 @@ class ForceTrackingEnclose(StepwiseSkill):
         "speed_m_s": Param("float", 0.05, "speed between waypoints", range=(0.001, 0.5)),
         "settle_s": Param("float", 0.15, "wait at each waypoint before reading the pad", range=(0.0, None)),
         **settling_params(),
-        "force_limit_px": Param("float", 10.0, "abort above this mean marker displacement", range=(0.0, None)),
+        "force_limit_px": Param("float", 10.0, "abort above this shear (shear_from's unit)", range=(0.0, None)),
+        "shear_from": Param("str", "markers", "the shear tracked and limited: markers, the paper's mean marker "
+                            "displacement (px), or sensor, the pad's own shear force estimate (N; the mean "
+                            "under-reads once markers reach their limit); the demonstration and the field must "
+                            "be read the same way", choices=SHEAR_SOURCES),
         "explore_m": Param("float", 0.01, "gradient: exploration step", range=(1e-4, 0.1)),
         "damping_px_per_m": Param("float", 50.0, "gradient: damping of the least-squares step", range=(0.0, None)),
         "timeout_s": Param("float", 120.0, "FAILURE if the motion takes longer", range=(0.0, None)),
@@ -151,6 +163,10 @@ class ForceTrackingEnclose(StepwiseSkill):
     def setup(self, **kwargs: Any) -> None:
         self._parts()
         self.X_d, self.F_d = load_demo(self.p["demo"])
+        made = shear_source(demo_meta(self.p["demo"]))
+        if self.p["method"] != "fixed" and made != self.p["shear_from"]:
+            raise VtbtError(f"node '{self.name}' (force_tracking_enclose): the demonstration {self.p['demo']} was read "
+                            f"with shear from {made}, the walk reads shear_from {self.p['shear_from']}")
         self.X_d = self.X_d * np.array([self.p["reach"], 1.0])
         self.anchor = np.asarray(self.p["anchor"], float)
         self.demo_grasp = demo_grasp(self.p["demo"]) if self.anchor.any() else None
@@ -161,13 +177,17 @@ class ForceTrackingEnclose(StepwiseSkill):
         if self.p["method"] == "tracking":
             if not self.p["field"]:
                 raise VtbtError("force_tracking_enclose: method 'tracking' needs param 'field' (vtbt train tactile-field)")
-            from .train import load_field
+            from .train import field_card, load_field
 
             if np.abs(self.p["offset_m"]).max() > self.p["max_shift_m"]:
                 raise VtbtError(f"node '{self.name}' (force_tracking_enclose): offset_m {list(self.p['offset_m'])} is "
                                 f"beyond max_shift_m {self.p['max_shift_m']:g}: Eq. 4 would clip it at its first step")
 
             self.field = load_field(self.p["field"])
+            made = field_card(self.p["field"]).get("shear_from", "markers")
+            if made != self.p["shear_from"]:
+                raise VtbtError(f"node '{self.name}' (force_tracking_enclose): the field {self.p['field']} was trained on "
+                                f"shear read from {made}, the walk reads shear_from {self.p['shear_from']}")
 
     def initialise(self) -> None:
         self.visited: list[list[float]] = []
@@ -185,7 +205,7 @@ class ForceTrackingEnclose(StepwiseSkill):
         yield from self.wait(self.arm.move_linear(pose(self._world(x), self.p["rpy_deg"]), speed_m_s=self.p["speed_m_s"],
                                                   **settling(self.p)))
         yield from self.settle(self.p["settle_s"])
-        self.F = plane_force(self.pad.read())
+        self.F = plane_force(self.pad.read(), self.p["shear_from"])
         mag = float(np.linalg.norm(self.F))
         self.peak = max(self.peak, mag)
         if mag > self.p["force_limit_px"]:

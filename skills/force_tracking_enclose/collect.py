@@ -112,12 +112,14 @@ def walk_nodes(node: Any) -> list[dict]:
 
 def tree_walk_params() -> dict[str, Any]:
     """What the demonstration and D take from the task tree's enclosing walk: its shear limit
-    (``force_limit_px``, required: they are walked under the limit the task runs with) and the
-    plane it walks in (``plane_y``, default 0): the shirt reads other shear in another plane."""
+    (``force_limit_px``, required: they are walked under the limit the task runs with), the
+    plane it walks in (``plane_y``, default 0: the shirt reads other shear in another plane) and
+    the shear it reads (``shear_from``, default markers: the tracker compares like with like)."""
     params = walk_node(task_tree()).get("params", {})
     if "force_limit_px" not in params:
         raise VtbtError(f"{TREE}: the enclosing walk has no force_limit_px param")
-    return {"force_limit_px": float(params["force_limit_px"]), "plane_y": float(params.get("plane_y", 0.0))}
+    return {"force_limit_px": float(params["force_limit_px"]), "plane_y": float(params.get("plane_y", 0.0)),
+            "shear_from": str(params.get("shear_from", "markers"))}
 
 
 SEARCH_LINE = ("ready", "search_left", "search_right", "wide_left", "wide_right")  # the tree's search-line poses
@@ -274,7 +276,7 @@ def _along_shifted_demo(ns: argparse.Namespace, walked: dict[str, Any]) -> tuple
     further out releases its pull, and Eq. 4 shifted stiffer shirts' paths outwards into the limit."""
     from concurrent.futures import ThreadPoolExecutor
 
-    from .demo import demo_meta, load_demo
+    from .demo import demo_meta, load_demo, shear_source
 
     shifts = _shifts(ns.shifts)
     load_demo(ns.demo)  # fail now, not after the first walk
@@ -287,6 +289,9 @@ def _along_shifted_demo(ns: argparse.Namespace, walked: dict[str, Any]) -> tuple
     if not ns.no_demo and made.get("walk", walked)["plane_y"] != walked["plane_y"]:
         raise VtbtError(f"{ns.demo} was walked in the plane y = {made['walk']['plane_y']:g} m; {TREE} walks in "
                         f"y = {walked['plane_y']:g} m - remake the demonstration (vtbt collect tshirt-demo) or pass --no-demo")
+    if not ns.no_demo and shear_source(made) != walked["shear_from"]:
+        raise VtbtError(f"{ns.demo} read its shear from {shear_source(made)}; {TREE} reads shear_from "
+                        f"{walked['shear_from']} - remake the demonstration (vtbt collect tshirt-demo) or pass --no-demo")
     bb0, steps, tick = _grasp_part(ns.search_z)
     watch = {**watch_node(task_tree()), "outputs": {"slipped": "{slipped}"}}
 

@@ -86,6 +86,12 @@ def demo_meta(path: str) -> dict:
     return doc if isinstance(doc, dict) else {}
 
 
+def shear_source(meta: dict) -> str:
+    """The shear a demonstration or dataset was read with (its ``meta``'s walk; made before the choice: markers)."""
+    walk = meta.get("walk", {})
+    return str(walk.get("shear_from", "markers")) if isinstance(walk, dict) else "markers"
+
+
 def demo_grasp(path: str) -> np.ndarray | None:
     """Where the demonstration's shirt was grasped (world x, z; m), as its file records it (a path
     file may say so with ``x_grasp: [x, y, z]``); None where it does not."""

@@ -22,6 +22,7 @@ import torch
 from vtbt.errors import VtbtError
 from vtbt.training import register_trainer
 
+from .demo import shear_source
 from .model import TactileField, train_field
 
 
@@ -57,6 +58,27 @@ def load_field(path: str) -> TactileField:
     except (RuntimeError, TypeError) as e:
         raise VtbtError(f"{path}: checkpoint does not fit the 3 x 256 tactile field ({e})") from None
     return model.eval()
+
+
+def field_card(path: str) -> dict:
+    """The model card beside a field checkpoint (``field.json``); empty where there is none."""
+    from .demo import resolve
+
+    try:
+        card = resolve(str(Path(path).with_suffix(".json")))
+    except VtbtError:
+        return {}
+    try:
+        doc = json.loads(card.read_text())
+    except (OSError, ValueError) as e:
+        raise VtbtError(f"{card}: not a model card ({e})") from None
+    return doc if isinstance(doc, dict) else {}
+
+
+def dataset_meta(path: str) -> dict:
+    """How a dataset was made (``meta`` of ``vtbt collect tshirt-field``); empty where it says nothing."""
+    with np.load(path) as z:
+        return json.loads(str(z["meta"])) if "meta" in z.files else {}
 
 
 def load_dataset(path: str) -> tuple[np.ndarray, np.ndarray]:
@@ -97,6 +119,7 @@ def main(argv: list[str]) -> int:
         "seed": ns.seed, "epochs": ns.epochs, "train_s": round(time.time() - t0, 2),
         "train_rmse_n": rep.train_rmse_n, "val_rmse_n": rep.val_rmse_n,
         "validation": "4 points linearly interpolated between every other neighbouring sample (the paper)",
+        "shear_from": shear_source(dataset_meta(ns.data)),
     }
     save_field(model, ns.out, card)
     print(f"trained on {len(X)} samples in {card['train_s']} s: train RMSE {rep.train_rmse_n:.4f}, "

@@ -80,7 +80,7 @@ def test_the_walks_take_the_task_trees_limit_and_plane(tmp_path, monkeypatch):
     from skills.force_tracking_enclose import collect
 
     doc, walk, tree = tree_walking(tmp_path, monkeypatch, force_limit_px=9.5, plane_y=0.021)
-    assert collect.tree_walk_params() == {"force_limit_px": 9.5, "plane_y": 0.021}
+    assert collect.tree_walk_params() == {"force_limit_px": 9.5, "plane_y": 0.021, "shear_from": "markers"}
     seen = []
 
     def fake_run(doc, robot, seed, max_time_s):

@@ -290,3 +290,45 @@ def test_a_tracking_offset_beyond_the_shift_limit_is_refused_before_the_arm_move
     tree["blackboard"] = {"grasp": GRASP}
     with pytest.raises(VtbtError, match=r"node 'reach'.*offset_m \[-0.05, 0.0\] is beyond max_shift_m 0.03"):
         vtbt_harness.run_tree(tree, robot=strip_setup(tmp_path / "s", 2e5), max_time_s=5)
+
+
+def test_the_sensors_shear_keeps_rising_where_the_markers_saturate(tmp_path, vtbt_harness):
+    """The paper's proxy, the mean marker displacement, caps once the markers under the strip reach their
+    limit (30 px each, the strip covering part of the gel); the pad's own shear estimate goes on rising."""
+    (tmp_path / "path.yaml").write_text(PATH)
+    robot = strip_setup(tmp_path / "s", 2e5)
+    read = {}
+    for source in ("markers", "sensor"):
+        py_trees.blackboard.Blackboard.clear()
+        res = vtbt_harness.run_tree(grasp_then(enclose("fixed", str(tmp_path / "path.yaml"), shear_from=source,
+                                                       force_limit_px=40.0)), robot=robot, max_time_s=60)
+        assert res.status == "SUCCESS", (source, res.reason)
+        read[source] = np.linalg.norm(np.array(res.outputs["forces"]), axis=1)
+    markers, sensor = read["markers"], read["sensor"]
+    assert len(markers) == len(sensor)
+    assert np.abs(markers[:4] - sensor[:4]).max() < 0.3  # a light pull: the same reading (1 px per N)
+    assert sensor[-1] > 1.4 * markers[-1], (markers, sensor)  # measured here: 9.4 N against 5.9 px
+
+
+def test_a_demonstration_or_field_read_otherwise_is_refused_before_the_arm_moves(tmp_path, vtbt_harness):
+    import json
+
+    from skills.force_tracking_enclose.model import TactileField
+    from vtbt.errors import VtbtError
+
+    X = np.array([[0.0, 0.0], [-0.01, -0.01]])
+    np.savez(tmp_path / "old.npz", X_d=X, F_d=X)  # made before shear_from: markers
+    np.savez(tmp_path / "new.npz", X_d=X, F_d=X, meta=np.array(json.dumps({"walk": {"shear_from": "sensor"}})))
+    save_field(TactileField(), str(tmp_path / "field.pt"), {"shear_from": "markers"})
+
+    def walk(demo: str) -> dict:
+        node = {**enclose("tracking", str(tmp_path / demo), field=str(tmp_path / "field.pt"), shear_from="sensor"),
+                "name": "walk"}
+        return {"tree": "t", "blackboard": {"grasp": GRASP}, "root": node}
+
+    robot = strip_setup(tmp_path / "s", 2e5)
+    with pytest.raises(VtbtError, match=r"node 'walk'.*old.npz was read with shear from markers, the walk reads "
+                                        r"shear_from sensor"):
+        vtbt_harness.run_tree(walk("old.npz"), robot=robot, max_time_s=5)
+    with pytest.raises(VtbtError, match=r"node 'walk'.*field.pt was trained on shear read from markers"):
+        vtbt_harness.run_tree(walk("new.npz"), robot=robot, max_time_s=5)

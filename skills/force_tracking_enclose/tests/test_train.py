@@ -21,12 +21,13 @@ def test_train_writes_a_safe_checkpoint_and_a_model_card(tmp_path):
     gx, gy = np.meshgrid(np.arange(0.0, 0.11, 0.01), np.arange(0.0, 0.06, 0.01))
     X = np.stack([gx.ravel(), gy.ravel()], 1)
     F = np.stack([-2 * np.tanh(X[:, 0] / 0.05), np.sin(X[:, 1] / 0.03)], 1)
-    np.savez(tmp_path / "D.npz", X=X, F=F)
+    np.savez(tmp_path / "D.npz", X=X, F=F, meta=np.array(json.dumps({"walk": {"shear_from": "sensor"}})))
     p = _vtbt("train", "tactile-field", "--data", str(tmp_path / "D.npz"), "--out", str(tmp_path / "f.pt"),
               "--epochs", "400", "--seed", "3")
     assert p.returncode == 0, p.stderr
     card = json.loads((tmp_path / "f.json").read_text())
     assert card["seed"] == 3 and card["data"]["samples"] == len(X) and card["val_rmse_n"] < 0.1
+    assert card["shear_from"] == "sensor"  # as D was read: a walk reading the other is refused
     model = load_field(str(tmp_path / "f.pt"))  # torch.load(weights_only=True)
     assert np.sqrt(np.mean((model.numpy(X) - F) ** 2)) == pytest.approx(card["train_rmse_n"], rel=1e-3)
     assert not list(tmp_path.glob(".*.tmp"))
