@@ -32,6 +32,11 @@ GRASPED = "find_and_grasp"  # the tree's step that ends with the shirt held
 WATCH = "still_pinched"  # the tree's watch on the grasp lock beside its walk: a walk of D stops where it fails
 
 
+def shear_unit(walked: dict[str, Any]) -> str:
+    """px for the mean marker displacement, N for the pad's own shear estimate."""
+    return "N" if walked.get("shear_from") == "sensor" else "px"
+
+
 def task_tree() -> dict[str, Any]:
     """The hanging task tree (``TREE``) as a document, found from any working folder."""
     import yaml
@@ -110,6 +115,12 @@ def walk_nodes(node: Any) -> list[dict]:
     return skill_nodes(node, "force_tracking_enclose")
 
 
+def walk_params(ns: argparse.Namespace) -> dict[str, Any]:
+    """The task tree's walk params (below), the shear read as the command line asks."""
+    walked = tree_walk_params()
+    return walked if ns.shear_from is None else {**walked, "shear_from": ns.shear_from}
+
+
 def tree_walk_params() -> dict[str, Any]:
     """What the demonstration and D take from the task tree's enclosing walk: its shear limit
     (``force_limit_px``, required: they are walked under the limit the task runs with), the
@@ -174,6 +185,8 @@ def _save(out: str, arrays: dict[str, np.ndarray], meta: dict[str, Any]) -> None
 
 def _common(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--robot", default=STATION, help="the hanging station setup (default: the medium shirt)")
+    ap.add_argument("--shear-from", choices=("markers", "sensor"), default=None,
+                    help="the shear read (force_tracking_enclose's shear_from; default: the task tree's walk's)")
     ap.add_argument("--seed", type=int, default=1, help="the episode (default 1: the one the shipped data come from)")
     ap.add_argument("--search-z", type=float, default=None, help="height of the grasp search line (m; default: the tree's)")
 
@@ -188,7 +201,7 @@ def collect_demo(argv: list[str]) -> int:
     ap.add_argument("--out", default="skills/force_tracking_enclose/data/demo_medium.npz")
     ns = ap.parse_args(argv)
     X_d = load_path(ns.path)
-    walked = tree_walk_params()
+    walked = walk_params(ns)
     bb0, steps, tick = _grasp_part(ns.search_z)
     steps = steps + [
         {"skill": "force_tracking_enclose", "name": "walk_taught_path",
@@ -211,7 +224,7 @@ def collect_demo(argv: list[str]) -> int:
     meta = {"command": "vtbt collect tshirt-demo " + shlex.join(argv), "robot": ns.robot, "seed": ns.seed, "walk": walked,
             "x_grasp": list(map(float, bb["x_grasp"]))}
     _save(ns.out, {"X_d": X_d, "F_d": F_d}, meta)
-    print(f"{ns.out}: {len(X_d)} waypoints, peak shear {np.linalg.norm(F_d, axis=1).max():.2f} px, shirt hung")
+    print(f"{ns.out}: {len(X_d)} waypoints, peak shear {np.linalg.norm(F_d, axis=1).max():.2f} {shear_unit(walked)}, shirt hung")
     return 0
 
 
@@ -253,7 +266,7 @@ def collect_field(argv: list[str]) -> int:
     ap.add_argument("--free-top-z", type=float, default=0.77, help="grid: upper boundary past the tip (m)")
     ap.add_argument("--out", default="skills/force_tracking_enclose/data/field_medium_D.npz")
     ns = ap.parse_args(argv)
-    walked = tree_walk_params()
+    walked = walk_params(ns)
     meta = {"command": "vtbt collect tshirt-field " + shlex.join(argv), "robot": ns.robot, "seed": ns.seed, "walk": walked,
             "pattern": ns.pattern}
     if ns.pattern == "shifts":
@@ -263,7 +276,7 @@ def collect_field(argv: list[str]) -> int:
     else:
         X, F, meta["x_grasp"] = _grid_sweep(ns, walked)
     _save(ns.out, {"X": X, "F": F}, meta)
-    print(f"{ns.out}: {len(X)} points, shear up to {np.linalg.norm(F, axis=1).max():.2f} px")
+    print(f"{ns.out}: {len(X)} points, shear up to {np.linalg.norm(F, axis=1).max():.2f} {shear_unit(walked)}")
     return 0
 
 

@@ -75,6 +75,9 @@ def tree_walking(tmp_path, monkeypatch, **params):
 
 def test_the_walks_take_the_task_trees_limit_and_plane(tmp_path, monkeypatch):
     """D and the demonstration are walked as the task walks: another plane reads other shear."""
+    import json
+
+    import numpy as np
     import yaml
 
     from skills.force_tracking_enclose import collect
@@ -93,6 +96,17 @@ def test_the_walks_take_the_task_trees_limit_and_plane(tmp_path, monkeypatch):
     assert seen[0]["params"]["plane_y"] == 0.021 and seen[0]["params"]["force_limit_px"] == 9.5
     tree_watch = collect.skill_node(doc["root"], "still_pinched")  # the tree's own watch, writing where D reads it
     assert seen[1]["params"] == tree_watch["params"] and seen[1]["outputs"] == {"slipped": "{slipped}"}
+    seen.clear()
+    out = tmp_path / "D_sensor.npz"
+    assert collect.collect_field(["--shifts", "0.03,0", "--no-demo", "--shear-from", "sensor", "--out", str(out)]) == 0
+    assert seen[0]["params"]["shear_from"] == "sensor"  # the walk reads the pad's shear estimate, and D says so
+    with np.load(out) as z:
+        assert json.loads(str(z["meta"]))["walk"]["shear_from"] == "sensor"
+    walk["params"]["plane_y"] = 0.015  # the shipped demonstration's plane: only how it read its shear differs
+    tree.write_text(yaml.safe_dump(doc))
+    with pytest.raises(VtbtError, match=r"demo_medium.npz read its shear from markers; .* reads shear_from sensor"):
+        collect.collect_field(["--shifts", "0.03,0", "--shear-from", "sensor", "--out", str(tmp_path / "D2.npz")])
+    assert not (tmp_path / "D2.npz").exists()
     del walk["params"]["force_limit_px"]
     tree.write_text(yaml.safe_dump(doc))
     with pytest.raises(VtbtError, match="force_limit_px"):
