@@ -31,11 +31,8 @@ from vtbt.bt.registry import register_skill
 from vtbt.errors import VtbtError
 from vtbt.robot.interfaces import Arm, TactileSensor
 
-from .demo import anchored, demo_grasp, demo_meta, load_demo, shear_source
+from .demo import SHEAR_SOURCES, anchored, demo_grasp, demo_meta, load_demo, shear_source
 from .model import ForceTracker
-
-
-SHEAR_SOURCES = ("markers", "sensor")
 
 
 def plane_force(frame: Any, source: str = "markers") -> np.ndarray:

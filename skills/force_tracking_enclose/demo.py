@@ -86,6 +86,9 @@ def demo_meta(path: str) -> dict:
     return doc if isinstance(doc, dict) else {}
 
 
+SHEAR_SOURCES = ("markers", "sensor")  # force_tracking_enclose's shear_from: mean marker px, or the pad's N
+
+
 def shear_source(meta: dict) -> str:
     """The shear a demonstration or dataset was read with (its ``meta``'s walk; made before the choice: markers)."""
     walk = meta.get("walk", {})

@@ -77,8 +77,12 @@ def field_card(path: str) -> dict:
 
 def dataset_meta(path: str) -> dict:
     """How a dataset was made (``meta`` of ``vtbt collect tshirt-field``); empty where it says nothing."""
-    with np.load(path) as z:
-        return json.loads(str(z["meta"])) if "meta" in z.files else {}
+    try:
+        with np.load(path) as z:
+            doc = json.loads(str(z["meta"])) if "meta" in z.files else {}
+    except ValueError as e:
+        raise VtbtError(f"{path}: its 'meta' is not JSON ({e})") from None
+    return doc if isinstance(doc, dict) else {}
 
 
 def load_dataset(path: str) -> tuple[np.ndarray, np.ndarray]:
