@@ -31,7 +31,7 @@ from vtbt.bt.registry import register_skill
 from vtbt.errors import VtbtError
 from vtbt.robot.interfaces import Arm, TactileSensor
 
-from .demo import SHEAR_SOURCES, anchored, demo_grasp, demo_meta, load_demo, shear_source
+from .demo import SHEAR_SOURCES, anchored, demo_grasp, demo_meta, load_demo, shear_source, shear_unit
 from .model import ForceTracker
 
 
@@ -208,7 +208,8 @@ class ForceTrackingEnclose(StepwiseSkill):
         if mag > self.p["force_limit_px"]:
             self.arm.stop("force limit")
             self._record(x)  # kept: where the limit was reached is what D most needs to know
-            raise ForceLimit(f"shear {mag:.2f} px over the limit {self.p['force_limit_px']:g} px: stopped")
+            unit = shear_unit(self.p["shear_from"])
+            raise ForceLimit(f"shear {mag:.2f} {unit} over the limit {self.p['force_limit_px']:g} {unit}: stopped")
 
     def _record(self, x: np.ndarray) -> None:
         self.visited.append([float(v) for v in self._world(x)[[0, 2]]])

@@ -25,16 +25,13 @@ import numpy as np
 from vtbt.commands import register_command
 from vtbt.errors import VtbtError
 
+from .demo import SHEAR_SOURCES, shear_unit
+
 STATION = "robots/tshirt_hanging/setup.yaml"
 TREE = "trees/hang_tshirt.yaml"
 TOOL = [0.0, 90.0, 0.0]
 GRASPED = "find_and_grasp"  # the tree's step that ends with the shirt held
 WATCH = "still_pinched"  # the tree's watch on the grasp lock beside its walk: a walk of D stops where it fails
-
-
-def shear_unit(walked: dict[str, Any]) -> str:
-    """px for the mean marker displacement, N for the pad's own shear estimate."""
-    return "N" if walked.get("shear_from") == "sensor" else "px"
 
 
 def task_tree() -> dict[str, Any]:
@@ -185,8 +182,6 @@ def _save(out: str, arrays: dict[str, np.ndarray], meta: dict[str, Any]) -> None
 
 def _common(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--robot", default=STATION, help="the hanging station setup (default: the medium shirt)")
-    from .demo import SHEAR_SOURCES
-
     ap.add_argument("--shear-from", choices=SHEAR_SOURCES, default=None,
                     help="the shear read (force_tracking_enclose's shear_from; default: the task tree's walk's)")
     ap.add_argument("--seed", type=int, default=1, help="the episode (default 1: the one the shipped data come from)")
@@ -226,7 +221,7 @@ def collect_demo(argv: list[str]) -> int:
     meta = {"command": "vtbt collect tshirt-demo " + shlex.join(argv), "robot": ns.robot, "seed": ns.seed, "walk": walked,
             "x_grasp": list(map(float, bb["x_grasp"]))}
     _save(ns.out, {"X_d": X_d, "F_d": F_d}, meta)
-    print(f"{ns.out}: {len(X_d)} waypoints, peak shear {np.linalg.norm(F_d, axis=1).max():.2f} {shear_unit(walked)}, shirt hung")
+    print(f"{ns.out}: {len(X_d)} waypoints, peak shear {np.linalg.norm(F_d, axis=1).max():.2f} {shear_unit(walked['shear_from'])}, shirt hung")
     return 0
 
 
@@ -278,7 +273,7 @@ def collect_field(argv: list[str]) -> int:
     else:
         X, F, meta["x_grasp"] = _grid_sweep(ns, walked)
     _save(ns.out, {"X": X, "F": F}, meta)
-    print(f"{ns.out}: {len(X)} points, shear up to {np.linalg.norm(F, axis=1).max():.2f} {shear_unit(walked)}")
+    print(f"{ns.out}: {len(X)} points, shear up to {np.linalg.norm(F, axis=1).max():.2f} {shear_unit(walked['shear_from'])}")
     return 0
 
 
@@ -359,7 +354,7 @@ def _along_shifted_demo(ns: argparse.Namespace, walked: dict[str, Any]) -> tuple
         F.append(Fw[:n])
         walks.append({"shift_m": list(shift), "points": n, "x_grasp": list(map(float, bb["x_grasp"])),
                       "peak_px": float(np.linalg.norm(Fw[:n], axis=1).max()) if n else 0.0, "slipped": slipped})
-        print(f"  shift {shift}: {n} points, peak {walks[-1]['peak_px']:.2f} px, grasp x {bb['x_grasp'][0]:.3f}"
+        print(f"  shift {shift}: {n} points, peak {walks[-1]['peak_px']:.2f} {shear_unit(walked['shear_from'])}, grasp x {bb['x_grasp'][0]:.3f}"
               + (" (the shirt slipped out of the pinch: the walk stopped there)" if slipped else ""))
     return np.concatenate(X), np.concatenate(F), walks
 

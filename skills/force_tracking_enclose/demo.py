@@ -89,6 +89,11 @@ def demo_meta(path: str) -> dict:
 SHEAR_SOURCES = ("markers", "sensor")  # force_tracking_enclose's shear_from: mean marker px, or the pad's N
 
 
+def shear_unit(source: str) -> str:
+    """px for the mean marker displacement, N for the pad's own shear estimate."""
+    return "N" if source == "sensor" else "px"
+
+
 def shear_source(meta: dict) -> str:
     """The shear a demonstration or dataset was read with (its ``meta``'s walk; made before the choice: markers)."""
     walk = meta.get("walk", {})
