@@ -121,13 +121,16 @@ def walk_params(ns: argparse.Namespace) -> dict[str, Any]:
 def tree_walk_params() -> dict[str, Any]:
     """What the demonstration and D take from the task tree's enclosing walk: its shear limit
     (``force_limit_px``, required: they are walked under the limit the task runs with), the
-    plane it walks in (``plane_y``, default 0: the shirt reads other shear in another plane) and
-    the shear it reads (``shear_from``, default markers: the tracker compares like with like)."""
+    plane it walks in (``plane_y``: the shirt reads other shear in another plane) and the shear it
+    reads (``shear_from``: the tracker compares like with like), the last two defaulting as the skill's."""
+    from .behaviour import ForceTrackingEnclose
+
     params = walk_node(task_tree()).get("params", {})
     if "force_limit_px" not in params:
         raise VtbtError(f"{TREE}: the enclosing walk has no force_limit_px param")
-    return {"force_limit_px": float(params["force_limit_px"]), "plane_y": float(params.get("plane_y", 0.0)),
-            "shear_from": str(params.get("shear_from", "markers"))}
+    default = {k: ForceTrackingEnclose.params[k].default for k in ("plane_y", "shear_from")}
+    return {"force_limit_px": float(params["force_limit_px"]), "plane_y": float(params.get("plane_y", default["plane_y"])),
+            "shear_from": str(params.get("shear_from", default["shear_from"]))}
 
 
 SEARCH_LINE = ("ready", "search_left", "search_right", "wide_left", "wide_right")  # the tree's search-line poses
