@@ -128,9 +128,9 @@ def tree_walk_params() -> dict[str, Any]:
     params = walk_node(task_tree()).get("params", {})
     if "force_limit_px" not in params:
         raise VtbtError(f"{TREE}: the enclosing walk has no force_limit_px param")
-    default = {k: ForceTrackingEnclose.params[k].default for k in ("plane_y", "shear_from")}
-    return {"force_limit_px": float(params["force_limit_px"]), "plane_y": float(params.get("plane_y", default["plane_y"])),
-            "shear_from": str(params.get("shear_from", default["shear_from"]))}
+    p = {**{k: v.default for k, v in ForceTrackingEnclose.params.items()}, **params}  # as the skill fills them in
+    return {"force_limit_px": float(p["force_limit_px"]), "plane_y": float(p["plane_y"]),
+            "shear_from": str(p["shear_from"])}
 
 
 SEARCH_LINE = ("ready", "search_left", "search_right", "wide_left", "wide_right")  # the tree's search-line poses
