@@ -52,8 +52,7 @@ class ForceLimit(VtbtError):
 def tracker_options(params: dict[str, Any]) -> dict[str, Any]:
     """ForceTracker's keyword arguments from the skill's params (a tree node's, defaults filled in):
     one mapping for the skill and for the benchmark that times it."""
-    def get(name: str) -> Any:
-        return params.get(name, ForceTrackingEnclose.params[name].default)
+    get = ForceTrackingEnclose.filled_params(params).__getitem__
 
     above, below = float(get("above_px")), float(get("below_px"))
     return {"affine": bool(get("affine")), "min_force_n": float(get("min_force_px")),

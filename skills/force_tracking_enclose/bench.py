@@ -214,7 +214,7 @@ def bench_hanging(argv: list[str]) -> int:
     doc = task_tree()
     walk = walk_node(doc)
     demo, field = walk["params"]["demo"], walk["params"]["field"]
-    limit = float(walk["params"].get("force_limit_px", ForceTrackingEnclose.params["force_limit_px"].default))  # the walk's own
+    limit = float(ForceTrackingEnclose.filled_params(walk["params"])["force_limit_px"])  # the walk's own
     resolve(demo), resolve(field)  # fail now, not after an hour of runs
     out = Path(ns.out)
     out.mkdir(parents=True, exist_ok=True)

@@ -128,7 +128,7 @@ def tree_walk_params() -> dict[str, Any]:
     params = walk_node(task_tree()).get("params", {})
     if "force_limit_px" not in params:
         raise VtbtError(f"{TREE}: the enclosing walk has no force_limit_px param")
-    p = {**{k: v.default for k, v in ForceTrackingEnclose.params.items()}, **params}  # as the skill fills them in
+    p = ForceTrackingEnclose.filled_params(params)
     return {"force_limit_px": float(p["force_limit_px"]), "plane_y": float(p["plane_y"]),
             "shear_from": str(p["shear_from"])}
 

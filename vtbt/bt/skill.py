@@ -115,6 +115,14 @@ class Skill(Leaf):
     inputs: ClassVar[dict[str, Port]] = {}
     outputs: ClassVar[dict[str, Port]] = {}
 
+    @classmethod
+    def filled_params(cls, params: dict[str, Any] | None = None) -> dict[str, Any]:
+        """The params a node of this skill runs with: its own over the skill's defaults (also for
+        commands that read a tree node's params without building the node)."""
+        values = {k: p.default for k, p in cls.params.items()}
+        values.update(params or {})
+        return values
+
     def __init__(
         self,
         name: str,
@@ -124,9 +132,7 @@ class Skill(Leaf):
         ctx: RunContext | None = None,
     ):
         super().__init__(name=name)
-        values = {k: p.default for k, p in self.params.items()}
-        values.update(params or {})
-        self.p = MappingProxyType(values)
+        self.p = MappingProxyType(self.filled_params(params))
         # input port -> full blackboard key (str) or Literal; output port -> full key
         self._in: dict[str, Any] = {k: Literal(None if p.required else p.default) for k, p in self.inputs.items()}
         self._in.update(inputs or {})
