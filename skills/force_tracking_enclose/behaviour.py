@@ -31,6 +31,7 @@ from vtbt.bt.registry import register_skill
 from vtbt.errors import VtbtError
 from vtbt.robot.interfaces import Arm, TactileSensor
 
+from .clearance import clear_of_segment
 from .demo import SHEAR_SOURCES, anchored, demo_grasp, demo_meta, load_demo, shear_source, shear_unit
 from .model import ForceTracker
 
@@ -136,12 +137,18 @@ class ForceTrackingEnclose(StepwiseSkill):
                             "displacement (px), or sensor, the pad's own shear force estimate (N; the mean "
                             "under-reads once markers reach their limit); the demonstration and the field must "
                             "be read the same way", choices=SHEAR_SOURCES),
+        "clearance_m": Param("float", 0.0, "keep every waypoint this far from the hanger's free arm (hanger_centre to "
+                             "free_tip) in the walk's plane, pushing it out round the arm where the path relative to "
+                             "the grasp comes nearer (0: walk the path wherever it runs)", range=(0.0, 0.2)),
         "explore_m": Param("float", 0.01, "gradient: exploration step", range=(1e-4, 0.1)),
         "damping_px_per_m": Param("float", 50.0, "gradient: damping of the least-squares step", range=(0.0, None)),
         "timeout_s": Param("float", 120.0, "FAILURE if the motion takes longer", range=(0.0, None)),
     }
     inputs = {
         "x_grasp": Port("vec3", "where the shirt was grasped (world, m): the trajectory is relative to it"),
+        "hanger_centre": Port("vec3", "the hanger's centre (world, m): with free_tip, the arm clearance_m keeps clear "
+                              "of", default=None),
+        "free_tip": Port("vec3", "the tip of the hanger's free arm (world, m)", default=None),
     }
     outputs = {
         "trajectory": Port("list", "waypoints reached, world (x, z) in the walk's plane"),
@@ -169,6 +176,9 @@ class ForceTrackingEnclose(StepwiseSkill):
         if self.anchor.any() and self.demo_grasp is None:
             raise VtbtError(f"node '{self.name}' (force_tracking_enclose): anchor needs the demonstration's grasp, "
                             f"which {self.p['demo']} does not record (x_grasp)")
+        if self.p["clearance_m"] > 0 and not all(self.wired(k) for k in ("hanger_centre", "free_tip")):
+            raise VtbtError(f"node '{self.name}' (force_tracking_enclose): clearance_m {self.p['clearance_m']:g} needs "
+                            f"inputs hanger_centre and free_tip (the free arm it keeps clear of)")
         self.field = None
         if self.p["method"] == "tracking":
             if not self.p["field"]:
@@ -214,16 +224,30 @@ class ForceTrackingEnclose(StepwiseSkill):
         self.visited.append([float(v) for v in self._world(x)[[0, 2]]])
         self.forces.append([float(v) for v in self.F])
 
+    def _clear(self, x: np.ndarray) -> np.ndarray:
+        """``x`` (relative to the grasp) pushed clear of the free arm (clearance_m; as it is if 0)."""
+        if self.keep_out is None:
+            return x
+        return clear_of_segment(x, *self.keep_out, self.p["clearance_m"])
+
+    def _keep_out(self) -> tuple[np.ndarray, np.ndarray] | None:
+        """The free arm in the walk's plane, relative to the grasp: (centre, tip), or None without clearance_m."""
+        if self.p["clearance_m"] <= 0:
+            return None
+        ends = [self.read(k) for k in ("hanger_centre", "free_tip")]
+        return tuple(np.asarray(e, float)[[0, 2]] - self.origin[[0, 2]] for e in ends)
+
     # -- the three ways of choosing the next waypoint -------------------------------------------
     def steps(self) -> Iterator[None]:
         self.origin = np.asarray(self.read("x_grasp"), float)
+        self.keep_out = self._keep_out()
         X_d = self.X_d
         if self.demo_grasp is not None:
             X_d = anchored(X_d, (self.demo_grasp - self.origin[[0, 2]]) * self.anchor, self.p["anchor_m"])
         method = self.p["method"]
         tracker = ForceTracker(self.field, X_d, self.F_d, **tracker_options(self.p)) if method == "tracking" else None
         offset = np.asarray(self.p["offset_m"], float) if method != "gradient" else np.zeros(2)
-        x = X_d[0] + offset
+        x = self._clear(X_d[0] + offset)
         w = np.zeros(2)
         for t in range(len(X_d)):
             yield from self._go(x)
@@ -240,6 +264,7 @@ class ForceTrackingEnclose(StepwiseSkill):
                 target = yield from self._gradient_step(x, self.F_d[t + 1])
                 w = w + np.clip(target - X_d[t + 1] - w, -0.02, 0.02)  # no more than 2 cm a step
                 x = X_d[t + 1] + w
+            x = self._clear(x)  # Eq. 3 is given the point walked: its reading was taken there
 
     def _approach(self, tracker: ForceTracker, t: int, x: np.ndarray, target: np.ndarray) -> Iterator[Any]:
         """Walk from ``x`` towards waypoint ``t + 1`` in pieces while the shear rises fast (rise_px):
@@ -254,7 +279,7 @@ class ForceTrackingEnclose(StepwiseSkill):
             pieces = min(int(np.ceil(gain / moved * step / rise)), int(step // self.p["min_piece_m"]))
             if pieces <= 1:
                 break
-            x = x + (target - x) / pieces
+            x = self._clear(x + (target - x) / pieces)
             yield from self._go(x)
             self._record(x)
             tracker.observe(x, self.F - self.base)
@@ -262,17 +287,19 @@ class ForceTrackingEnclose(StepwiseSkill):
         return target
 
     def _gradient_step(self, x: np.ndarray, F_goal: np.ndarray) -> Iterator[Any]:
-        """Central differences along both axes (4 probes); the point where the local linear model
-        F(x) ~ F + J (x' - x) gives the next desired force (least squares)."""
+        """Probes +-explore_m along both axes (4; each kept clear of the free arm); the local linear model
+        F(x) ~ F + J (x' - x) fitted to them (central differences where none was moved), and the point
+        where it gives the next desired force (least squares)."""
         h = self.p["explore_m"]
-        J = np.zeros((2, 2))
+        probes, felt = [], []
         for k in range(2):
-            e = np.zeros(2)
-            e[k] = h
-            yield from self._go(x + e)
-            plus = self.F.copy()
-            yield from self._go(x - e)
-            J[:, k] = (plus - self.F) / (2 * h)
+            for sign in (1.0, -1.0):
+                p = self._clear(x + sign * h * np.eye(2)[k])
+                yield from self._go(p)
+                probes.append(p - x)
+                felt.append(self.F.copy())
+        design = np.c_[np.ones(4), np.array(probes)]
+        J = np.linalg.lstsq(design, np.array(felt), rcond=None)[0][1:].T
         yield from self._go(x)  # back, and a fresh reading
         # damped least squares: a direction the pad barely feels gets no wild step
         lam = (self.p["damping_px_per_m"]) ** 2

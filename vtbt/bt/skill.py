@@ -160,6 +160,12 @@ class Skill(Leaf):
         b = self._in[port]
         return b in _STORAGE if b.__class__ is str else b.value is not None
 
+    def wired(self, port: str) -> bool:
+        """Whether the tree wires this input to a key or gives it a value (a default of None is neither):
+        what setup can check before the blackboard has values."""
+        b = self._in[port]
+        return b.__class__ is str or b.value is not None
+
     def write(self, port: str, value: Any) -> None:
         """Set an output port; the value is checked against the port's declared type."""
         key = self._out.get(port)

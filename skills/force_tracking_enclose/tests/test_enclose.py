@@ -332,3 +332,43 @@ def test_a_demonstration_or_field_read_otherwise_is_refused_before_the_arm_moves
         vtbt_harness.run_tree(walk("old.npz"), robot=robot, max_time_s=5)
     with pytest.raises(VtbtError, match=r"node 'walk'.*field.pt was trained on shear read from markers"):
         vtbt_harness.run_tree(walk("new.npz"), robot=robot, max_time_s=5)
+
+
+def test_a_walk_keeps_its_clearance_from_the_free_arm(learned, tmp_path, vtbt_harness):
+    """A free arm whose tip sits 1 cm beside the path's middle (world; there is none in this
+    scene: the test is of where the arm is sent): each method walks round it at clearance_m and
+    walks the rest of its path as it would have without it."""
+    from skills.force_tracking_enclose.clearance import clear_of_segment
+
+    d, _, _ = learned
+    g = np.array(GRASP)[[0, 2]]
+    tip = g + [-0.025 + 0.008, -0.035 - 0.006]  # 1 cm off the path's middle, on its right
+    centre = tip + [0.17, 0.05]
+    bb = {"centre": [float(centre[0]), 0.0, float(centre[1])], "tip": [float(tip[0]), 0.0, float(tip[1])]}
+    for method in ("fixed", "tracking"):
+        walked = {}
+        for clearance in (0.0, 0.03):
+            py_trees.blackboard.Blackboard.clear()
+            node = enclose(method, str(d / "demo.npz"), field=str(d / "field.pt"), clearance_m=clearance)
+            node["inputs"].update({"hanger_centre": "{centre}", "free_tip": "{tip}"})
+            tree = grasp_then(node)
+            tree["blackboard"].update(bb)
+            res = vtbt_harness.run_tree(tree, robot=strip_setup(tmp_path / "s", 2e5), max_time_s=60)
+            assert res.status == "SUCCESS", (method, clearance, res.reason)
+            walked[clearance] = np.array(res.outputs["trajectory"])
+        near = np.array([np.linalg.norm(clear_of_segment(p, centre, tip, 0.03) - p) > 0 for p in walked[0.0]])
+        dist = np.linalg.norm(np.array([clear_of_segment(p, centre, tip, 0.03) for p in walked[0.03]])
+                              - walked[0.03], axis=1)
+        print(method, "waypoints inside 3 cm without clearance:", int(near.sum()), "with it, furthest inside (m):",
+              dist.max())
+        assert near.sum() >= 3  # the path would have passed within 3 cm
+        assert dist.max() < 0.003  # walked round it (to the motion's 3 mm)
+        if method == "fixed":
+            assert np.abs(walked[0.03][~near] - walked[0.0][~near]).max() < 0.003  # the rest as it was
+
+    from vtbt.errors import VtbtError
+
+    tree = {"tree": "t", "blackboard": {"grasp": GRASP},
+            "root": {**enclose("fixed", str(d / "demo.npz"), clearance_m=0.03), "name": "clear"}}
+    with pytest.raises(VtbtError, match=r"node 'clear'.*clearance_m 0.03 needs inputs hanger_centre and free_tip"):
+        vtbt_harness.run_tree(tree, robot=strip_setup(tmp_path / "s2", 2e5), max_time_s=5)
