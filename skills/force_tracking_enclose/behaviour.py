@@ -32,7 +32,7 @@ from vtbt.errors import VtbtError
 from vtbt.robot.interfaces import Arm, TactileSensor
 
 from .clearance import clear_of_segment
-from .demo import SHEAR_SOURCES, anchored, demo_grasp, demo_meta, load_demo, shear_source, shear_unit
+from .demo import SHEAR_SOURCES, anchored, demo_grasp, read_demo, shear_source, shear_unit
 from .model import ForceTracker
 
 
@@ -165,14 +165,14 @@ class ForceTrackingEnclose(StepwiseSkill):
 
     def setup(self, **kwargs: Any) -> None:
         self._parts()
-        self.X_d, self.F_d = load_demo(self.p["demo"])
-        made = shear_source(demo_meta(self.p["demo"]))
+        self.X_d, self.F_d, meta = read_demo(self.p["demo"])
+        made = shear_source(meta)
         if self.p["method"] != "fixed" and made != self.p["shear_from"]:
             raise VtbtError(f"node '{self.name}' (force_tracking_enclose): the demonstration {self.p['demo']} was read "
                             f"with shear from {made}, the walk reads shear_from {self.p['shear_from']}")
         self.X_d = self.X_d * np.array([self.p["reach"], 1.0])
         self.anchor = np.asarray(self.p["anchor"], float)
-        self.demo_grasp = demo_grasp(self.p["demo"]) if self.anchor.any() else None
+        self.demo_grasp = demo_grasp(self.p["demo"], meta) if self.anchor.any() else None
         if self.anchor.any() and self.demo_grasp is None:
             raise VtbtError(f"node '{self.name}' (force_tracking_enclose): anchor needs the demonstration's grasp, "
                             f"which {self.p['demo']} does not record (x_grasp)")

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -38,14 +39,17 @@ def resample(points: np.ndarray, step_m: float = 0.01) -> np.ndarray:
     return np.stack([np.interp(t, s, points[:, k]) for k in range(points.shape[1])], axis=1)
 
 
-def load_path(path: str) -> np.ndarray:
+def _yaml_doc(f: Path) -> Any:
     import yaml
 
-    f = resolve(path)
     try:
-        doc = yaml.safe_load(f.read_text())
+        return yaml.safe_load(f.read_text())
     except yaml.YAMLError as e:
         raise VtbtError(f"{f}: not YAML: {e}") from None
+
+
+def _path_of(doc: Any, f: Path) -> np.ndarray:
+    """A path file's waypoints (its parsed ``doc``), resampled at its ``step_m``."""
     pts = np.asarray((doc or {}).get("waypoints_m", []), float) if isinstance(doc, dict) else np.zeros((0,))
     if pts.ndim != 2 or pts.shape[1] != 2 or len(pts) < 2:
         raise VtbtError(f"{f}: 'waypoints_m' must list at least two [dx, dz] points (m, relative to the grasp)")
@@ -53,19 +57,34 @@ def load_path(path: str) -> np.ndarray:
     return resample(pts, step)
 
 
-def load_demo(path: str) -> tuple[np.ndarray, np.ndarray]:
-    """(X_d, F_d) from a demonstration file, or (X_d, zeros) from a path file."""
+def load_path(path: str) -> np.ndarray:
+    f = resolve(path)
+    return _path_of(_yaml_doc(f), f)
+
+
+def read_demo(path: str) -> tuple[np.ndarray, np.ndarray, dict]:
+    """(X_d, F_d, meta) from one read of a demonstration file, or (X_d, zeros, its keys) from a path
+    file; meta is what the file records of how it was made (command, robot, seed, walk, x_grasp),
+    empty where it records nothing."""
     f = resolve(path)
     if f.suffix in (".yaml", ".yml"):
-        X = load_path(str(f))
-        return X, np.zeros_like(X)
+        doc = _yaml_doc(f)
+        X = _path_of(doc, f)
+        return X, np.zeros_like(X), doc
     try:
         with np.load(f, allow_pickle=False) as z:
             X, F = np.asarray(z["X_d"], float), np.asarray(z["F_d"], float)
+            meta = json.loads(str(z["meta"])) if "meta" in z.files else {}
     except (OSError, ValueError, KeyError) as e:
-        raise VtbtError(f"{f}: not a demonstration file (needs arrays X_d, F_d): {e}") from None
+        raise VtbtError(f"{f}: not a demonstration file (needs arrays X_d, F_d; meta JSON if any): {e}") from None
     if X.ndim != 2 or X.shape[1] != 2 or F.shape != X.shape or len(X) < 2:
         raise VtbtError(f"{f}: X_d and F_d must both be T x 2 with T >= 2 (got {X.shape}, {F.shape})")
+    return X, F, meta if isinstance(meta, dict) else {}
+
+
+def load_demo(path: str) -> tuple[np.ndarray, np.ndarray]:
+    """(X_d, F_d) from a demonstration file, or (X_d, zeros) from a path file."""
+    X, F, _ = read_demo(path)
     return X, F
 
 
@@ -100,10 +119,11 @@ def shear_source(meta: dict) -> str:
     return str(walk.get("shear_from", "markers")) if isinstance(walk, dict) else "markers"
 
 
-def demo_grasp(path: str) -> np.ndarray | None:
+def demo_grasp(path: str, meta: dict | None = None) -> np.ndarray | None:
     """Where the demonstration's shirt was grasped (world x, z; m), as its file records it (a path
-    file may say so with ``x_grasp: [x, y, z]``); None where it does not."""
-    g = demo_meta(path).get("x_grasp")
+    file may say so with ``x_grasp: [x, y, z]``); None where it does not. ``meta``: the file's, if
+    already read."""
+    g = (demo_meta(path) if meta is None else meta).get("x_grasp")
     if g is None:
         return None
     g = np.asarray(g, float)
