@@ -289,12 +289,11 @@ def _along_shifted_demo(ns: argparse.Namespace, walked: dict[str, Any]) -> tuple
     further out releases its pull, and Eq. 4 shifted stiffer shirts' paths outwards into the limit."""
     from concurrent.futures import ThreadPoolExecutor
 
-    from .demo import demo_meta, load_demo, shear_source
+    from .demo import read_demo, shear_source
 
     shifts = _shifts(ns.shifts)
-    load_demo(ns.demo)  # fail now, not after the first walk
+    X_d, F_d, made = read_demo(ns.demo)  # fail now, not after the first walk
     if not ns.no_demo:  # its samples stand for the zero shift only if it was made the same way
-        made = demo_meta(ns.demo)
         if (made.get("seed"), made.get("robot")) != (ns.seed, ns.robot) or ns.search_z is not None:
             raise VtbtError(f"{ns.demo} was made with seed {made.get('seed')} on {made.get('robot')}; this D is for "
                             f"seed {ns.seed} on {ns.robot}{' at another search height' if ns.search_z is not None else ''}"
@@ -340,7 +339,6 @@ def _along_shifted_demo(ns: argparse.Namespace, walked: dict[str, Any]) -> tuple
                   "its samples are left out", file=sys.stderr)
             ns.no_demo = True
     if not ns.no_demo:
-        X_d, F_d = load_demo(ns.demo)
         X.append(X_d)
         F.append(F_d)
         walks.append({"shift_m": [0.0, 0.0], "points": len(X_d), "from": ns.demo,

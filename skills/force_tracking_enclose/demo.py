@@ -89,20 +89,8 @@ def load_demo(path: str) -> tuple[np.ndarray, np.ndarray]:
 
 
 def demo_meta(path: str) -> dict:
-    """What a demonstration file records of how it was made (the ``meta`` of a recorded one: command,
-    robot, seed, walk, x_grasp; a path file's own keys); empty where it records nothing."""
-    import yaml
-
-    f = resolve(path)
-    try:
-        if f.suffix in (".yaml", ".yml"):
-            doc = yaml.safe_load(f.read_text())
-        else:
-            with np.load(f, allow_pickle=False) as z:
-                doc = json.loads(str(z["meta"])) if "meta" in z.files else {}
-    except (OSError, ValueError, KeyError, yaml.YAMLError) as e:
-        raise VtbtError(f"{f}: cannot read how the demonstration was made: {e}") from None
-    return doc if isinstance(doc, dict) else {}
+    """What a demonstration file records of how it was made (see :func:`read_demo`)."""
+    return read_demo(path)[2]
 
 
 SHEAR_SOURCES = ("markers", "sensor")  # force_tracking_enclose's shear_from: mean marker px, or the pad's N
