@@ -22,7 +22,7 @@ import torch
 from vtbt.errors import VtbtError
 from vtbt.training import register_trainer
 
-from .demo import shear_source
+from .demo import shear_source, shear_unit
 from .model import TactileField, train_field
 
 
@@ -127,6 +127,6 @@ def main(argv: list[str]) -> int:
     }
     save_field(model, ns.out, card)
     print(f"trained on {len(X)} samples in {card['train_s']} s: train RMSE {rep.train_rmse_n:.4f}, "
-          f"validation RMSE {rep.val_rmse_n:.4f} ({'N' if card['shear_from'] == 'sensor' else 'px'}, as D was read) -> {ns.out} "
+          f"validation RMSE {rep.val_rmse_n:.4f} ({shear_unit(card['shear_from'])}, as D was read) -> {ns.out} "
           f"(+ {Path(ns.out).with_suffix('.json').name})")
     return 0
