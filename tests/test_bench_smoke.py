@@ -147,3 +147,23 @@ def test_hanging_walks_bench_names_each_failure_and_why_also_those_recovered_fro
     assert "(slipped out during walk at x 0.410 z 0.650)" in walks.table([row], header=False)
     row["let_go"].update(during="release", released=True)
     assert "slipped" not in walks.table([row], header=False)
+
+
+def test_shirt_edges_bench_prints_the_edge_per_height(capsys):
+    """tests/bench/shirt_edges.py on one seed: the medium shirt's side seam below its shoulder
+    stands still where the search line moves (the drift), and the shoulder above runs flat."""
+    import importlib.util
+    from pathlib import Path
+
+    spec = importlib.util.spec_from_file_location("shirt_edges", Path(__file__).parent / "bench" / "shirt_edges.py")
+    edges = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(edges)
+    assert edges.main(["--seeds", "0", "--low", "0.36", "--high", "0.50"]) == 0
+    rows = {line.split()[0]: line.split()[1:] for line in capsys.readouterr().out.splitlines()[1:]}
+    heights = [float(z) for z in rows["z"][1:]]  # "z (m)" splits in two
+    x = dict(zip(heights, map(float, rows["median"])))
+    drift = dict(zip(heights, map(float, rows["drift2cm"])))
+    assert 0.65 < x[0.40] < 0.72 and x[0.48] > x[0.40] + 0.02  # the shoulder lies further in than the seam
+    assert drift[0.40] < 0.01 < drift[0.46]
+    assert edges.main(["--low", "0.5", "--high", "0.4"]) == 2
+    assert "must be under" in capsys.readouterr().err
