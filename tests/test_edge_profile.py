@@ -8,8 +8,9 @@ import pytest
 from vtbt.perception.edge_profile import Box, edge_drift, edge_profile, frame_points
 from vtbt.robot.messages import CameraFrame
 
-# a shoulder that slopes up and in above z 0.45 and a straight side seam below it
+
 def true_edge(z):
+    """A shoulder that slopes up and in above z 0.45, a straight side seam below it."""
     return np.where(z > 0.45, 0.70 + 0.8 * (z - 0.45), 0.70)
 
 
