@@ -5,6 +5,17 @@ from __future__ import annotations
 from vtbt.bench import tree as bench
 
 
+def bench_script(name: str):
+    """A script under tests/bench/ as a module (they are run as files, not imported as a package)."""
+    import importlib.util
+    from pathlib import Path
+
+    spec = importlib.util.spec_from_file_location(name, Path(__file__).parent / "bench" / f"{name}.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
 def test_bench_prints_all_figures(capsys, monkeypatch):
     monkeypatch.setattr(bench, "compare", _small(bench.compare))
     assert bench.main(["--nodes", "100", "--ticks", "10", "--repeats", "1"]) == 0
@@ -52,12 +63,7 @@ def test_force_tracking_benchmark_prints_its_figure():
 
 def test_hanging_walks_bench_checks_its_variants_file(tmp_path, capsys):
     """tests/bench/hanging_walks.py names the file and the variant it cannot use, before any sim."""
-    import importlib.util
-    from pathlib import Path
-
-    spec = importlib.util.spec_from_file_location("hanging_walks", Path(__file__).parent / "bench" / "hanging_walks.py")
-    walks = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(walks)
+    walks = bench_script("hanging_walks")
     bad = tmp_path / "v.yaml"
     for text, said in (("wider: {demo: p.yaml, plane_z: 0.1}\n", "variant 'wider': force_tracking_enclose has no param plane_z"),
                        ("- fixed\n", "expected a mapping of variant name"),
@@ -114,14 +120,9 @@ def test_a_forked_bench_run_grasps_on_the_bench_runs_search_line():
 def test_hanging_walks_bench_names_each_failure_and_why_also_those_recovered_from():
     """The bench reports where each failure began and why, from the run's status events: also a
     branch the tree recovered from (a fallback's first way), not only what is still failed at the end."""
-    import importlib.util
-    from pathlib import Path
-
     from vtbt.testing import Harness
 
-    spec = importlib.util.spec_from_file_location("hanging_walks", Path(__file__).parent / "bench" / "hanging_walks.py")
-    walks = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(walks)
+    walks = bench_script("hanging_walks")
     tree = {"tree": "recovers", "root": {"name": "outer", "sequence": [
         {"name": "either", "fallback": [
             {"name": "first_way", "force_failure": {"skill": "log", "name": "say", "params": {"message": "trying"}}},
@@ -152,12 +153,7 @@ def test_hanging_walks_bench_names_each_failure_and_why_also_those_recovered_fro
 def test_shirt_edges_bench_prints_the_edge_per_height(capsys):
     """tests/bench/shirt_edges.py on one seed: the medium shirt's side seam below its shoulder
     stands still where the search line moves (the drift), and the shoulder above runs flat."""
-    import importlib.util
-    from pathlib import Path
-
-    spec = importlib.util.spec_from_file_location("shirt_edges", Path(__file__).parent / "bench" / "shirt_edges.py")
-    edges = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(edges)
+    edges = bench_script("shirt_edges")
     assert edges.main(["--seeds", "0", "--low", "0.36", "--high", "0.50"]) == 0
     rows = {line.split()[0]: line.split()[1:] for line in capsys.readouterr().out.splitlines()[1:]}
     heights = [float(z) for z in rows["z"][1:]]  # "z (m)" splits in two
