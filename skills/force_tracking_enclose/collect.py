@@ -122,7 +122,11 @@ def tree_walk_params() -> dict[str, Any]:
     """What the demonstration and D take from the task tree's enclosing walk: its shear limit
     (``force_limit_px``, required: they are walked under the limit the task runs with), the
     plane it walks in (``plane_y``: the shirt reads other shear in another plane) and the shear it
-    reads (``shear_from``: the tracker compares like with like), the last two defaulting as the skill's."""
+    reads (``shear_from``: the tracker compares like with like), the last two defaulting as the skill's;
+    and how closely it must settle at a waypoint, where the tree sets it (a held shirt that drags the
+    arm 5 mm off one would abort a stricter demonstration the task walks through)."""
+    from skills.common.motion import settling_params
+
     from .behaviour import ForceTrackingEnclose
 
     params = walk_node(task_tree()).get("params", {})
@@ -130,7 +134,8 @@ def tree_walk_params() -> dict[str, Any]:
         raise VtbtError(f"{TREE}: the enclosing walk has no force_limit_px param")
     p = ForceTrackingEnclose.filled_params(params)
     return {"force_limit_px": float(p["force_limit_px"]), "plane_y": float(p["plane_y"]),
-            "shear_from": str(p["shear_from"])}
+            "shear_from": str(p["shear_from"]),
+            **{k: float(params[k]) for k in settling_params() if k in params}}
 
 
 SEARCH_LINE = ("ready", "search_left", "search_right", "wide_left", "wide_right")  # the tree's search-line poses

@@ -84,6 +84,11 @@ def test_the_walks_take_the_task_trees_limit_and_plane(tmp_path, monkeypatch):
 
     doc, walk, tree = tree_walking(tmp_path, monkeypatch, force_limit_px=9.5, plane_y=0.021)
     assert collect.tree_walk_params() == {"force_limit_px": 9.5, "plane_y": 0.021, "shear_from": "markers"}
+    walk["params"]["waypoint_tolerance_m"] = 0.01  # a shirt the task lets drag the arm 1 cm off a waypoint
+    tree.write_text(yaml.safe_dump(doc))
+    assert collect.tree_walk_params()["waypoint_tolerance_m"] == 0.01  # drags the demonstration's walk as far
+    del walk["params"]["waypoint_tolerance_m"]
+    tree.write_text(yaml.safe_dump(doc))
     seen = []
 
     def fake_run(doc, robot, seed, max_time_s):
