@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import pytest
+
 from vtbt.bench import tree as bench
 
 
@@ -163,3 +165,25 @@ def test_shirt_edges_bench_prints_the_edge_per_height(capsys):
     assert drift[0.40] < 0.01 < drift[0.46]
     assert edges.main(["--low", "0.5", "--high", "0.4"]) == 2
     assert "must be under" in capsys.readouterr().err
+
+
+def test_hanging_walks_says_what_the_pinch_holds():
+    """The grasp line names the cloth held (layer, column, row) and the collar's end's distance,
+    read from the shirt's own mesh: on the shirt as built, a grasp at its left shoulder corner holds
+    the seam vertex (0, 0), three columns from the collar's left end."""
+    import numpy as np
+
+    from vtbt.backends.mujoco.garments import SHIRTS, Hanger, shirt_mesh
+
+    walks = bench_script("hanging_walks")
+    mesh = shirt_mesh(SHIRTS["medium"], Hanger())
+    corner = mesh.points[mesh.vertex(0, 0)]
+    grasp = corner + [0.0, 0.0, -0.002]
+    held = walks.held_part("robots/tshirt_hanging/setup.yaml", mesh.points, grasp)
+    assert held["nearest"][0] == ["s", 0, 0, 0.2]
+    to_collar = 100 * np.linalg.norm(mesh.points[mesh.vertex(SHIRTS["medium"].neck[0], 0)] - grasp)
+    assert held["collar_end_cm"] == pytest.approx(to_collar, abs=0.05) and to_collar > 3 * 3.33
+    assert f"holds the seam at column 0, row 0 (0.2 cm), the collar's end {to_collar:.1f} cm away" in walks.held_text(held)
+    lower = walks.held_part("robots/tshirt_hanging/setup.yaml", mesh.points, mesh.points[mesh.vertex(4, 6, "b")])
+    assert lower["nearest"][0][:3] == ["b", 4, 6] and lower["collar_end_cm"] > 15.0
+    assert walks.held_part("robots/kinova_gen3_2f140/robot.yaml", mesh.points, corner) == {}  # not a shirt station

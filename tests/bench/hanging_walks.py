@@ -24,6 +24,9 @@ included), and a variant maps skill node names to the params it changes in them,
     shipped: {}
     reach_again: {walk_2: {reach: 1.15, offset_m: [0.0, 0.0], plane_y: 0.0}}
 
+Each grasp line also says what the pinch holds (layer, column, row of the nearest cloth vertex,
+and the collar's end's distance); ``--grasp-only`` stops there.
+
 ``--bench-runs 2 3`` forks the grasps of ``vtbt bench hanging``'s runs 2 and 3 (each run's seed and
 search line), so that a variant is compared on the bench's own jittered grasps.
 
@@ -274,6 +277,37 @@ def walk_variant(st: Station, seed: int, name: str, over: dict[str, Any], out: P
             "wall_s": round(time.monotonic() - w0, 1)}
 
 
+def held_part(robot: str, vertices: np.ndarray, x_grasp: Any) -> dict[str, Any]:
+    """What the pinch holds, in the shirt's own terms: the three cloth vertices nearest the grasp as
+    (layer f/b/s, column from the left edge, row down from the shoulder, cm away), and how far the
+    collar's left end is from it. Why: one search line finds an edge on every seed, but the cloth at
+    that edge is the shoulder on one and the back 20 cm below it on another (the medium at z 0.41,
+    seeds 1 and 0), and that, not the edge's x, is what the walk then moves."""
+    import yaml
+
+    from vtbt.backends.mujoco.garments import SHIRTS, Hanger, shirt_mesh
+
+    name = str(yaml.safe_load(Path(robot).read_text()).get("name", "")).removeprefix("tshirt_")
+    if name not in SHIRTS:
+        return {}
+    shirt = SHIRTS[name]
+    mesh = shirt_mesh(shirt, Hanger())
+    label = {i: key for key, i in mesh.index.items()}
+    d = np.linalg.norm(np.asarray(vertices, float) - np.asarray(x_grasp, float), axis=1)
+    near = np.argsort(d)[:3]
+    return {"nearest": [[*label[int(i)], round(100.0 * float(d[i]), 1)] for i in near],
+            "collar_end_cm": round(100.0 * float(d[mesh.vertex(shirt.neck[0], 0)]), 1)}
+
+
+def held_text(held: dict[str, Any]) -> str:
+    if not held:
+        return ""
+    layer = {"s": "seam", "f": "front", "b": "back"}
+    first = held["nearest"][0]
+    return (f"; holds the {layer[first[0]]} at column {first[1]}, row {first[2]} ({first[3]:.1f} cm), "
+            f"the collar's end {held['collar_end_cm']:.1f} cm away")
+
+
 def run_seed(robot: str, seed: int, variants: dict[str, dict[str, Any]], jobs: int, out: Path,
              trace: bool, search_z: float | None = None, rest: bool = False,
              grasp_params: dict[str, dict[str, Any]] | None = None, search_dz: float = 0.0) -> list[dict[str, Any]]:
@@ -285,8 +319,10 @@ def run_seed(robot: str, seed: int, variants: dict[str, dict[str, Any]], jobs: i
     status, failed = st.tick(st.tree(st.grasp_steps), 300.0)
     grasp = {"seed": seed, "variant": "(grasp)", "status": status, "failed": failed,
              "x_grasp": np.asarray(_STORAGE.get("/x_grasp", [np.nan] * 3), float).round(4).tolist()}
-    print(f"seed {seed}: grasp {status} at {grasp['x_grasp']}", flush=True)
-    if status != "SUCCESS":
+    if status == "SUCCESS":
+        grasp["held"] = held_part(robot, st.truth().vertices["shirt"], grasp["x_grasp"])
+    print(f"seed {seed}: grasp {status} at {grasp['x_grasp']}{held_text(grasp.get('held', {}))}", flush=True)
+    if status != "SUCCESS" or not variants:
         return [grasp]
     running: dict[int, Path] = {}
     results = [grasp]
@@ -335,7 +371,7 @@ def table(results: list[dict[str, Any]], header: bool = True) -> str:
         rows.append(f"{'seed':>4}  {'variant':<16} {'hung':<5} {'margin':>8} {'inside':>7} {'peak px':>8}  failed")
     for r in results:
         if r["variant"] == "(grasp)":
-            rows.append(f"{r['seed']:>4}  grasp {r['status']} at {r.get('x_grasp')}")
+            rows.append(f"{r['seed']:>4}  grasp {r['status']} at {r.get('x_grasp')}{held_text(r.get('held', {}))}")
             continue
         fmt = lambda v, f, scale=1.0: "-" if v is None else format(scale * v, f)  # noqa: E731
         rows.append(f"{r['seed']:>4}  {r['variant']:<16} {'yes' if r['status'] == 'SUCCESS' else 'no':<5} "
@@ -367,6 +403,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--grasp-param", action="append", default=[], metavar="NODE.PARAM=VALUE",
                     help="change a param of a skill node before the grasp (YAML value; repeatable), "
                          "e.g. search.grasp_offset_m=0.005")
+    ap.add_argument("--grasp-only", action="store_true", help="only grasp: print what each seed's grasp holds")
     ap.add_argument("--rest", action="store_true", help="run all the tree does after the grasp (camera watch, walk "
                                                         "again); variants: skill node name -> params")
     ns = ap.parse_args(argv)
@@ -375,7 +412,7 @@ def main(argv: list[str] | None = None) -> int:
               file=sys.stderr)
         return 2
     try:
-        variants = load_variants(ns.variants, set(ForceTrackingEnclose.params), ns.rest)
+        variants = {} if ns.grasp_only else load_variants(ns.variants, set(ForceTrackingEnclose.params), ns.rest)
         grasp = grasp_changes(ns.grasp_param)
     except VtbtError as e:
         print(f"error: {e}", file=sys.stderr)
