@@ -282,7 +282,8 @@ def held_part(robot: str, vertices: np.ndarray, x_grasp: Any) -> dict[str, Any]:
     (layer f/b/s, column from the left edge, row down from the shoulder, cm away), and how far the
     collar's left end is from it. Why: one search line finds an edge on every seed, but the cloth at
     that edge is the shoulder on one and the back 20 cm below it on another (the medium at z 0.41,
-    seeds 1 and 0), and that, not the edge's x, is what the walk then moves."""
+    closed at 20 N, seeds 1 and 0), and that, not the edge's x alone, is what the walk then moves.
+    Empty for a station whose setup names no known shirt."""
     import yaml
 
     from vtbt.backends.mujoco.garments import SHIRTS, Hanger, shirt_mesh
@@ -300,6 +301,7 @@ def held_part(robot: str, vertices: np.ndarray, x_grasp: Any) -> dict[str, Any]:
 
 
 def held_text(held: dict[str, Any]) -> str:
+    """``held_part`` as the tail of a grasp line (nothing for a station without a shirt)."""
     if not held:
         return ""
     layer = {"s": "seam", "f": "front", "b": "back"}
