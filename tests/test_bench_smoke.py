@@ -173,17 +173,20 @@ def test_hanging_walks_says_what_the_pinch_holds():
     the seam vertex (0, 0), three columns from the collar's left end."""
     import numpy as np
 
+    from vtbt.backends.mujoco.backend import MujocoBackend
     from vtbt.backends.mujoco.garments import SHIRTS, Hanger, shirt_mesh
 
     walks = bench_script("hanging_walks")
+    station = MujocoBackend(robot="robots/tshirt_hanging/setup.yaml").model
     mesh = shirt_mesh(SHIRTS["medium"], Hanger())
     corner = mesh.points[mesh.vertex(0, 0)]
     grasp = corner + [0.0, 0.0, -0.002]
-    held = walks.held_part("robots/tshirt_hanging/setup.yaml", mesh.points, grasp)
+    held = walks.held_part(station, mesh.points, grasp)
     assert held["nearest"][0] == ["s", 0, 0, 0.2]
     to_collar = 100 * np.linalg.norm(mesh.points[mesh.vertex(SHIRTS["medium"].neck[0], 0)] - grasp)
     assert held["collar_end_cm"] == pytest.approx(to_collar, abs=0.05) and to_collar > 3 * 3.33
     assert f"holds the seam at column 0, row 0 (0.2 cm), the collar's end {to_collar:.1f} cm away" in walks.held_text(held)
-    lower = walks.held_part("robots/tshirt_hanging/setup.yaml", mesh.points, mesh.points[mesh.vertex(4, 6, "b")])
+    lower = walks.held_part(station, mesh.points, mesh.points[mesh.vertex(4, 6, "b")])
     assert lower["nearest"][0][:3] == ["b", 4, 6] and lower["collar_end_cm"] > 15.0
-    assert walks.held_part("robots/kinova_gen3_2f140/robot.yaml", mesh.points, corner) == {}  # not a shirt station
+    table = MujocoBackend(robot="robots/gen3_table/setup.yaml").model
+    assert walks.held_part(table, mesh.points, corner) == {}  # a station without a shirt

@@ -277,21 +277,19 @@ def walk_variant(st: Station, seed: int, name: str, over: dict[str, Any], out: P
             "wall_s": round(time.monotonic() - w0, 1)}
 
 
-def held_part(robot: str, vertices: np.ndarray, x_grasp: Any) -> dict[str, Any]:
+def held_part(model: Any, vertices: np.ndarray, x_grasp: Any) -> dict[str, Any]:
     """What the pinch holds, in the shirt's own terms: the three cloth vertices nearest the grasp as
     (layer f/b/s, column from the left edge, row down from the shoulder, cm away), and how far the
     collar's left end is from it. Why: one search line finds an edge on every seed, but the cloth at
     that edge is the shoulder on one and the back 20 cm below it on another (the medium at z 0.41,
     closed at 20 N, seeds 1 and 0), and that, not the edge's x alone, is what the walk then moves.
-    Empty for a station whose setup names no known shirt."""
-    import yaml
+    ``model``: the station's MuJoCo model (the shirt it carries); empty for a model without one."""
+    from vtbt.backends.mujoco.garments import Hanger, shirt_mesh, shirt_of
 
-    from vtbt.backends.mujoco.garments import SHIRTS, Hanger, shirt_mesh
-
-    name = str(yaml.safe_load(Path(robot).read_text()).get("name", "")).removeprefix("tshirt_")
-    if name not in SHIRTS:
+    try:
+        shirt = shirt_of(model)
+    except ValueError:
         return {}
-    shirt = SHIRTS[name]
     mesh = shirt_mesh(shirt, Hanger())
     label = {i: key for key, i in mesh.index.items()}
     d = np.linalg.norm(np.asarray(vertices, float) - np.asarray(x_grasp, float), axis=1)
@@ -322,7 +320,7 @@ def run_seed(robot: str, seed: int, variants: dict[str, dict[str, Any]], jobs: i
     grasp = {"seed": seed, "variant": "(grasp)", "status": status, "failed": failed,
              "x_grasp": np.asarray(_STORAGE.get("/x_grasp", [np.nan] * 3), float).round(4).tolist()}
     if status == "SUCCESS":
-        grasp["held"] = held_part(robot, st.truth().vertices["shirt"], grasp["x_grasp"])
+        grasp["held"] = held_part(st.backend.model, st.truth().vertices["shirt"], grasp["x_grasp"])
     print(f"seed {seed}: grasp {status} at {grasp['x_grasp']}{held_text(grasp.get('held', {}))}", flush=True)
     if status != "SUCCESS" or not variants:
         return [grasp]
