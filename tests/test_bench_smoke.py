@@ -150,6 +150,13 @@ def test_hanging_walks_bench_names_each_failure_and_why_also_those_recovered_fro
     assert "(slipped out during walk at x 0.410 z 0.650)" in walks.table([row], header=False)
     row["let_go"].update(during="release", released=True)
     assert "slipped" not in walks.table([row], header=False)
+    # the tally: per variant the walks that hung and their seeds; a failed grasp has no walk
+    rows = [{"seed": 0, "variant": "(grasp)", "status": "SUCCESS"}, {"seed": 0, "variant": "a", "status": "SUCCESS"},
+            {"seed": 0, "variant": "b", "status": "FAILURE"}, {"seed": 4, "variant": "(grasp)", "status": "FAILURE"},
+            {"seed": 5, "variant": "(grasp)", "status": "SUCCESS"}, {"seed": 5, "variant": "a", "status": "SUCCESS"},
+            {"seed": 5, "variant": "b", "status": "ERROR"}]
+    assert walks.tally(rows).splitlines() == ["a: 2/2 hung (seeds 0, 5)", "b: 0/2 hung",
+                                              "grasp failed (no walk): seeds 4"]
 
 
 def test_shirt_edges_bench_prints_the_edge_per_height(capsys):

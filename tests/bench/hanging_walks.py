@@ -15,7 +15,8 @@ tree's ``walk`` node's params, e.g.::
 Each variant is walked, released, the fingers drawn out and the shirt left to settle (the tree's
 own ``release``, ``draw_fingers_out``, ``let_it_settle`` and ``hangs_on_both_arms``); the camera
 watch and the walk again are left out. Printed: per seed the grasp, per variant the verdict, the
-safety margin, the part of the free arm inside the shirt at the release and the peak shear.
+safety margin, the part of the free arm inside the shirt at the release and the peak shear; at the
+end, per variant, how many of its walks hung and from which seeds.
 ``--trace`` also keeps the cloth's vertices and the tool every second (``s<seed>_<variant>.npz``).
 
 ``--rest`` runs the whole rest of the tree instead (camera watch, lowering back and walking again
@@ -383,6 +384,25 @@ def table(results: list[dict[str, Any]], header: bool = True) -> str:
     return "\n".join(rows)
 
 
+def tally(results: list[dict[str, Any]]) -> str:
+    """Per variant: how many of its walks hung, and from which seeds. Why: ten bench runs of three
+    variants are thirty rows, and the comparison is the count; a grasp that failed has no walk and
+    is counted apart."""
+    by: dict[str, list[int]] = {}
+    hung: dict[str, list[int]] = {}
+    for r in results:
+        if r["variant"] != "(grasp)":
+            by.setdefault(r["variant"], []).append(r["seed"])
+            if r["status"] == "SUCCESS":
+                hung.setdefault(r["variant"], []).append(r["seed"])
+    lost = [r["seed"] for r in results if r["variant"] == "(grasp)" and r["status"] != "SUCCESS"]
+    rows = [f"{name}: {len(hung.get(name, []))}/{len(seeds)} hung"
+            + (f" (seeds {', '.join(map(str, hung[name]))})" if hung.get(name) else "") for name, seeds in by.items()]
+    if lost:
+        rows.append(f"grasp failed (no walk): seeds {', '.join(map(str, lost))}")
+    return "\n".join(rows)
+
+
 def main(argv: list[str] | None = None) -> int:
     from skills.force_tracking_enclose.behaviour import ForceTrackingEnclose
     from skills.force_tracking_enclose.collect import STATION, write_atomic
@@ -433,6 +453,7 @@ def main(argv: list[str] | None = None) -> int:
             print(f"bench run {seed}: seed {seed}, search line moved {100 * dz:+.2f} cm", flush=True)
         results += run_seed(ns.robot, seed, variants, max(1, ns.jobs), out, ns.trace, search_z, ns.rest, grasp, dz)
     print(table(results))
+    print(tally(results))
     write_atomic(out / "results.json", lambda tmp: Path(tmp).write_text(json.dumps(
         {"command": "tests/bench/hanging_walks.py " + " ".join(argv if argv is not None else sys.argv[1:]),
          "variants": variants, "results": results}, indent=1)))
