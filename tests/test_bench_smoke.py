@@ -161,9 +161,10 @@ def test_hanging_walks_bench_names_each_failure_and_why_also_those_recovered_fro
 
 def test_shirt_edges_bench_prints_the_edge_per_height(capsys):
     """tests/bench/shirt_edges.py on one seed: an edge at every height, and its drift over +-2 cm
-    wherever both neighbours are inside the range. Where the edge runs steep or flat is no fixed
-    fact of the shirt: the drape it has when the tree looks depends on the arm's way to the ready pose
-    (seed 0 with the ready pose at 0.46: the edge 0.689 at 0.41, drift 4 mm; at 0.41: 0.719, 24 mm)."""
+    wherever both neighbours are inside the range. With the tree's ready pose (0.46) the medium's side
+    seam below its shoulder stands still where the search line moves, and the shoulder above runs
+    flat; that is the drape the arm's way to that pose leaves (with the ready pose at 0.41 seed 0's
+    edge is 0.719 at 0.41 and drifts 24 mm there: docs/hanging.md)."""
     import numpy as np
 
     edges = bench_script("shirt_edges")
@@ -177,6 +178,8 @@ def test_shirt_edges_bench_prints_the_edge_per_height(capsys):
     inside = [z for z in heights if 0.38 <= z <= 0.48]
     assert all(0.0 <= drift[z] < 0.06 for z in inside), drift
     assert all(np.isnan(drift[z]) for z in heights if z not in inside), drift  # a neighbour outside the range
+    assert 0.65 < x[0.40] < 0.72 and x[0.48] > x[0.40] + 0.02  # the shoulder lies further in than the seam
+    assert drift[0.40] < 0.01 < drift[0.46]
     assert edges.main(["--low", "0.5", "--high", "0.4"]) == 2
     assert "must be under" in capsys.readouterr().err
 
