@@ -116,7 +116,7 @@ def test_a_forked_bench_run_grasps_on_the_bench_runs_search_line():
         forked = _grasp_part(None, dz)[0]
         assert all(forked[key] == bench[key] for key in SEARCH_LINE if key in bench), k
         heights.add(forked["search_left"][2])
-    assert len(heights) == 10 and _grasp_part(None, run_search_dz(3))[0]["search_left"][2] == 0.4475  # run 3: 0.46 - 1.25 cm
+    assert len(heights) == 10 and _grasp_part(None, run_search_dz(3))[0]["search_left"][2] == 0.3975  # run 3: 0.41 - 1.25 cm
 
 
 def test_hanging_walks_bench_names_each_failure_and_why_also_those_recovered_from():

@@ -15,10 +15,10 @@ robot: tshirt_hanging
 tick_hz: 50
 blackboard:
   ready: [0.46, -0.03, 0.46]        # left of the hanging shirt, fingers pointing at it (world, m)
-  search_left: [0.58, -0.03, 0.46]  # Algorithm 1's x_left: surely no shirt between the fingers
-  search_right: [0.74, -0.03, 0.46] # x_right: surely shirt
-  wide_left: [0.55, -0.03, 0.46]    # the retry's wider range
-  wide_right: [0.78, -0.03, 0.46]   # (the search line runs 3 cm in front of the hanger plane, where the drooped half hangs)
+  search_left: [0.58, -0.03, 0.41]  # Algorithm 1's x_left: surely no shirt between the fingers
+  search_right: [0.74, -0.03, 0.41] # x_right: surely shirt
+  wide_left: [0.55, -0.03, 0.41]    # the retry's wider range
+  wide_right: [0.78, -0.03, 0.41]   # (the search line runs 3 cm in front of the hanger plane, where the drooped half hangs)
   tool: [0.0, 90.0, 0.0]            # fingers pointing +x along the search line, closing across the hanger plane
   hanger_centre: [0.70, 0.0, 0.70]  # the hanger as the other hand holds it (known: Sec. III-B)
   free_tip: [0.53, 0.0, 0.65]       # its free (left) arm's tip
@@ -100,6 +100,7 @@ root:
                   rpy_deg: [0.0, 90.0, 0.0]
                   plane_y: 0.015             # 1.5 cm behind the hanger plane: the collar's back layer must pass behind the free tip
                                              # (measured on seeds 0-3: the fixed path hangs 2 here; the tracker 1, here as at y = 0)
+                  waypoint_tolerance_m: 0.02 # a held shirt drags the arm 1-2 cm off a waypoint (the default 3 mm aborts such walks)
                   force_limit_px: 14.0       # protects the gel; it does not catch a slip of the pinch (2 x 0.8 x 10 N = 16 N):
                                              # measured, the mean read 3-7 px at 13-16 N (markers saturate where the shirt covers little of the gel)
                   # Algorithm 2 as the station needs it (the paper's defaults in vtbt skills force_tracking_enclose):
@@ -111,7 +112,7 @@ root:
                   max_step_m: 0.02
                   max_shift_m: 0.03        # D's walks are shifted +-3 cm: beyond, the field extrapolates
                   above_px: 3.0            # move the path only to pull less than the demonstration, and only where the
-                                           # field predicts 3 px over it: ~4x its validation RMSE (0.74 px), so its own error does not move it
+                                           # field predicts 3 px over it: far over its validation RMSE (0.19 px), so its own error does not move it
                   rebase: true             # compare shear relative to the grasp's: a pinch that already reads 4.6 px
                                            # (seed 2; the demonstration's read 0.3) made the tracker pull less all the way
                   timeout_s: 300.0
@@ -126,7 +127,7 @@ root:
                 outputs: {slipped: "{pinch_slipped}"}
               - skill: arm_covered       # the front camera at the top of the lift: the collar has passed the tip by then
                 name: watch_the_free_arm
-                params: {after_z_m: 0.72, delay_s: 1.0}   # the path tops out at 0.76 (0.74-0.78 as the bench moves the search line)
+                params: {after_z_m: 0.72, delay_s: 1.0}   # the path tops out at 0.77 (0.75-0.79 as the bench moves the search line)
                 inputs: {root: "{hanger_centre}", tip: "{free_tip}", reference: "{bare_view}"}
                 outputs: {covered: "{seen_at_the_top}"}
             success: one
@@ -155,6 +156,7 @@ root:
                       field: skills/force_tracking_enclose/data/field_medium.pt  # grasp on seed 0: so it hangs; at
                       rpy_deg: [0.0, 90.0, 0.0]                                  # 0.015 or 0 the arm ends outside it;
                       plane_y: 0.0075                          # seed 2, which the old 2.5 cm offset hung, then misses)
+                      waypoint_tolerance_m: 0.02
                       force_limit_px: 14.0
                       min_force_px: 1.5
                       fit_informative_only: true

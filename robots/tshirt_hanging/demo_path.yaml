@@ -1,18 +1,18 @@
 # The demonstration path for the medium shirt: the polyline a person guides the gripper along (the
 # T-shirt paper teaches it in admittance mode), relative to the grasp point, in the walk's plane
 # (parallel to the hanger's, at the tree's plane_y; dx, dz in m; the free hanger tip is to the left, -x).
-# From a grasp on the left edge at the search line (about 20 cm right of the free tip) the collar
-# is drawn left and up to the tip's height, then on level past the tip, so that the neckline
-# passes it at the arm's height, not above (the shirt stretches: on tight drapes the pinch lets go
-# 2 cm further, at 16 N), lifted well above it (the shoulder must clear the arm) and carried back
-# over it, so that it falls onto the arm when let go.
+# From a grasp on the side seam at the search line (0.41 m, where the camera sees the seam stand still
+# over +-2 cm; x about 0.695, 16 cm right of the free tip and 24 cm below it) the collar is drawn left
+# and up to the tip's height, on past the tip (the collar's end lags the pinch 12-14 cm from there),
+# lifted well above it (the shoulder must clear the arm) and carried back 24 cm over the arm, so that it
+# falls onto the arm when let go (let go 8 cm sooner, of the bench's grasps 4 hung instead of 5).
 # Resampled every step_m. `vtbt collect tshirt-demo` walks it on the trained shirt and records the
 # shear at each waypoint.
 step_m: 0.01
 waypoints_m:
   - [0.0, 0.0]
-  - [-0.12, 0.08]
-  - [-0.22, 0.17]
-  - [-0.28, 0.19]
-  - [-0.28, 0.30]
-  - [-0.15, 0.30]
+  - [-0.11, 0.14]
+  - [-0.21, 0.23]
+  - [-0.30, 0.25]
+  - [-0.30, 0.36]
+  - [-0.06, 0.36]

@@ -192,7 +192,7 @@ def _common(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--robot", default=STATION, help="the hanging station setup (default: the medium shirt)")
     ap.add_argument("--shear-from", choices=SHEAR_SOURCES, default=None,
                     help="the shear read (force_tracking_enclose's shear_from; default: the task tree's walk's)")
-    ap.add_argument("--seed", type=int, default=1, help="the episode (default 1: the one the shipped data come from)")
+    ap.add_argument("--seed", type=int, default=8, help="the episode (default 8: the one the shipped data come from)")
     ap.add_argument("--search-z", type=float, default=None, help="height of the grasp search line (m; default: the tree's)")
 
 

@@ -17,7 +17,7 @@ def test_shifts_parse_and_bad_ones_are_named():
 
 def test_the_demonstration_stands_for_the_zero_shift_only_if_made_the_same_way(tmp_path):
     out = tmp_path / "D.npz"
-    with pytest.raises(VtbtError, match="seed 1 .*--no-demo"):  # the shipped demo is seed 1's
+    with pytest.raises(VtbtError, match="seed 8 .*--no-demo"):  # the shipped demo is seed 8's
         collect_field(["--seed", "0", "--out", str(out)])
     with pytest.raises(VtbtError, match="another search height"):
         collect_field(["--search-z", "0.45", "--out", str(out)])
@@ -83,12 +83,13 @@ def test_the_walks_take_the_task_trees_limit_and_plane(tmp_path, monkeypatch):
     from skills.force_tracking_enclose import collect
 
     doc, walk, tree = tree_walking(tmp_path, monkeypatch, force_limit_px=9.5, plane_y=0.021)
-    assert collect.tree_walk_params() == {"force_limit_px": 9.5, "plane_y": 0.021, "shear_from": "markers"}
-    walk["params"]["waypoint_tolerance_m"] = 0.01  # a shirt the task lets drag the arm 1 cm off a waypoint
+    assert collect.tree_walk_params()["waypoint_tolerance_m"] == 0.02  # the shipped tree lets a shirt drag the arm
+    walk["params"]["waypoint_tolerance_m"] = 0.01                        # 2 cm off a waypoint: the demonstration too
     tree.write_text(yaml.safe_dump(doc))
-    assert collect.tree_walk_params()["waypoint_tolerance_m"] == 0.01  # drags the demonstration's walk as far
+    assert collect.tree_walk_params()["waypoint_tolerance_m"] == 0.01
     del walk["params"]["waypoint_tolerance_m"]
     tree.write_text(yaml.safe_dump(doc))
+    assert collect.tree_walk_params() == {"force_limit_px": 9.5, "plane_y": 0.021, "shear_from": "markers"}
     seen = []
 
     def fake_run(doc, robot, seed, max_time_s):

@@ -56,7 +56,7 @@ def test_anchored_makes_up_the_gap_to_the_demonstrations_path_over_its_first_str
     assert np.allclose(Y[0], X[0]) and np.allclose(Y[10:], X[10:] + gap)  # 10 cm in: beside it by the gap
     assert np.allclose(Y[5], X[5] + gap / 2)  # linearly in path length
     assert np.allclose(anchored(X, gap, 0.0), X + gap)
-    assert np.allclose(demo_grasp("skills/force_tracking_enclose/data/demo_medium.npz"), [0.715, 0.46])  # recorded
+    assert np.allclose(demo_grasp("skills/force_tracking_enclose/data/demo_medium.npz"), [0.695, 0.41])  # recorded
     (tmp_path / "p.yaml").write_text("waypoints_m: [[0, 0], [0.1, 0]]\nx_grasp: [0.7, 0.46]\n")
     with pytest.raises(VtbtError, match=r"p.yaml: x_grasp must be \[x, y, z\]"):
         demo_grasp(str(tmp_path / "p.yaml"))
