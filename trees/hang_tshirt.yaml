@@ -15,6 +15,8 @@ robot: tshirt_hanging
 tick_hz: 50
 blackboard:
   ready: [0.46, -0.03, 0.46]        # left of the hanging shirt, fingers pointing at it (world, m)
+                                    # (5 cm above the search line on purpose: the way to a ready pose at 0.41 leaves
+                                    # another drape, whose edge drifts 2.4 cm over the bench's +-2 cm: docs/hanging.md)
   search_left: [0.58, -0.03, 0.41]  # Algorithm 1's x_left: surely no shirt between the fingers
   search_right: [0.74, -0.03, 0.41] # x_right: surely shirt
   wide_left: [0.55, -0.03, 0.41]    # the retry's wider range
