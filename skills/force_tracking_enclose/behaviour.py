@@ -155,6 +155,9 @@ class ForceTrackingEnclose(StepwiseSkill):
         "forces": Port("list", "shear proxy measured at each waypoint (px)"),
         "peak_force_px": Port("float", "largest shear proxy seen"),
         "x_end": Port("vec3", "the last waypoint reached (world, m): where the shirt is let go"),
+        "stopped_by": Port("str", "why the walk ended: end (its last waypoint), force_limit, held_back (the arm did "
+                           "not settle at a waypoint: the shirt held it back, or something blocks it), motion (another "
+                           "motion fault: wrench or joint limits), timeout, or halted (by a guard beside it)"),
     }
 
     def _parts(self) -> None:
@@ -199,6 +202,7 @@ class ForceTrackingEnclose(StepwiseSkill):
         self.visited: list[list[float]] = []
         self.forces: list[list[float]] = []
         self.peak = 0.0
+        self.why = ""  # set where a step fails: what stopped_by reports
         super().initialise()
 
     # -- motion helpers ------------------------------------------------------------------------
@@ -208,14 +212,19 @@ class ForceTrackingEnclose(StepwiseSkill):
     def _go(self, x: np.ndarray) -> Iterator[None]:
         """Move to plane point ``x`` (relative to the grasp), settle, read the pad: self.F. (The dataset
         scan has no waypoint params: a point of D must be where it says, so its moves are strict.)"""
-        yield from self.wait(self.arm.move_linear(pose(self._world(x), self.p["rpy_deg"]), speed_m_s=self.p["speed_m_s"],
-                                                  **settling(self.p)))
+        st = self.arm.move_linear(pose(self._world(x), self.p["rpy_deg"]), speed_m_s=self.p["speed_m_s"], **settling(self.p))
+        try:
+            yield from self.wait(st)
+        except VtbtError:
+            self.why = "held_back" if st.info.get("unsettled") else "motion"
+            raise
         yield from self.settle(self.p["settle_s"])
         self.F = plane_force(self.pad.read(), self.p["shear_from"])
         mag = float(np.linalg.norm(self.F))
         self.peak = max(self.peak, mag)
         if mag > self.p["force_limit_px"]:
             self.arm.stop("force limit")
+            self.why = "force_limit"
             self._record(x)  # kept: where the limit was reached is what D most needs to know
             unit = shear_unit(self.p["shear_from"])
             raise ForceLimit(f"shear {mag:.2f} {unit} over the limit {self.p['force_limit_px']:g} {unit}: stopped")
@@ -315,3 +324,5 @@ class ForceTrackingEnclose(StepwiseSkill):
         self.write("trajectory", self.visited)
         self.write("forces", self.forces)
         self.write("peak_force_px", self.peak)
+        timed_out = self.clock_s() > self._deadline
+        self.write("stopped_by", "end" if ok else self.why or ("timeout" if timed_out else "halted"))

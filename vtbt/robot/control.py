@@ -170,6 +170,7 @@ class ArmController:
                 if err < 2e-3 and float(np.max(np.abs(dq))) < 0.02:
                     self._finish(q, f"reached goal (max joint error {err:.4f} rad)", self.traj.q1)
                 elif te > self.traj.duration + 2.0:
+                    self.status.info.update(unsettled=True, error_rad=err)
                     self._halt(q, f"did not settle at the goal: max joint error {err:.4f} rad")
         else:
             if self.mode == "linear":
@@ -212,6 +213,7 @@ class ArmController:
                                 band = f"; outside {tol * 1e3:.1f} mm, {np.degrees(self.tolerance_rad):.1f} deg"
                             elif tol is not None:
                                 band = f"; within its tolerance only the last {te - self.in_band_since:.1f} s"
+                            self.status.info.update(unsettled=True, error_m=float(pe), error_rad=float(re))
                             self._halt(q, f"did not settle at the pose: error {pe * 1e3:.1f} mm, {np.degrees(re):.1f} deg, "
                                           f"moving at {speed * 1e3:.1f} mm/s{band}")
             elif self.mode == "impedance":

@@ -72,7 +72,8 @@ def enclose(method: str, demo: str, **params) -> dict:
     params.setdefault("force_limit_px", 25.0)  # the stiffer strip pulls ~11 px on the nominal path; markers saturate at 30
     return {"skill": "force_tracking_enclose", "params": {"method": method, "demo": demo, **params},
             "inputs": {"x_grasp": "{grasp}"},
-            "outputs": {"trajectory": "{trajectory}", "forces": "{forces}", "peak_force_px": "{peak}"}}
+            "outputs": {"trajectory": "{trajectory}", "forces": "{forces}", "peak_force_px": "{peak}",
+                        "stopped_by": "{stopped_by}"}}
 
 
 def test_fixed_walks_the_demonstration_and_feels_the_stretch(tmp_path, vtbt_harness):
@@ -87,6 +88,7 @@ def test_fixed_walks_the_demonstration_and_feels_the_stretch(tmp_path, vtbt_harn
     assert np.abs(traj - (np.array(GRASP)[[0, 2]] + X_d)).max() < 0.003  # where it was told to go
     mag = np.linalg.norm(F, axis=1)
     assert mag[-1] > mag[0] + 2.0 and np.corrcoef(np.arange(len(mag)), mag)[0, 1] > 0.9  # stretch is felt
+    assert res.outputs["stopped_by"] == "end"
 
 
 @pytest.mark.parametrize("offset, reach", [([0.01, -0.01], 1.0), ([0.0, 0.0], 1.4)])
@@ -137,6 +139,19 @@ def test_force_limit_stops_the_arm_and_fails(tmp_path, vtbt_harness):
     res = vtbt_harness.run_tree(grasp_then(enclose("fixed", str(tmp_path / "path.yaml"), force_limit_px=1.5)),
                                 robot=strip_setup(tmp_path / "s", 2e5), max_time_s=60)
     assert res.status == "FAILURE" and "over the limit" in res.reason, res.reason
+    assert res.outputs["stopped_by"] == "force_limit"
+
+
+def test_a_walk_the_strip_holds_back_says_so(tmp_path, vtbt_harness):
+    """A stiff strip holds the arm more than 1 mm short of a waypoint: the walk stops there and says
+    why (held_back), so that a tree can let go gently instead of as after the force limit."""
+    (tmp_path / "path.yaml").write_text(PATH)
+    res = vtbt_harness.run_tree(grasp_then(enclose("fixed", str(tmp_path / "path.yaml"), waypoint_tolerance_m=0.001,
+                                                   waypoint_timeout_s=1.0)),
+                                robot=strip_setup(tmp_path / "s", 2e6), max_time_s=60)
+    assert res.status == "FAILURE" and "did not settle" in res.reason, res.reason
+    assert res.outputs["stopped_by"] == "held_back"
+    assert res.outputs["peak"] < 25.0  # under the force limit: not what stopped it
 
 
 @pytest.fixture(scope="module")
@@ -264,6 +279,7 @@ def test_a_walk_halted_beside_it_keeps_what_it_walked_and_retraces_it(tmp_path, 
     assert res.status == "SUCCESS", res.reason
     traj = np.array(res.outputs["trajectory"])
     assert 2 <= len(traj) < 8  # halted part way along the 9 cm path
+    assert res.outputs["stopped_by"] == "halted"
     assert np.linalg.norm(np.array(res.outputs["back"]) - GRASP) < 0.005  # back at the grasp
 
 
