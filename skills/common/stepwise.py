@@ -39,6 +39,7 @@ class StepwiseSkill(Skill):
     def initialise(self) -> None:
         super().initialise()
         self._deadline = self.clock_s() + self.p["timeout_s"]
+        self.timed_out = False  # set before finished(False) when timeout_s ran out
         self._waiting: MotionStatus | None = None
         self._until = -1.0
         self._steps = self.steps()
@@ -46,6 +47,7 @@ class StepwiseSkill(Skill):
     def update(self) -> Status:
         if self.clock_s() > self._deadline:
             self.stop_motion(f"{self.skill_name} timed out")
+            self.timed_out = True
             self.finished(False)
             return self.fail(f"timed out after {self.p['timeout_s']:g} s")
         if self._waiting is not None and not self._waiting.done:

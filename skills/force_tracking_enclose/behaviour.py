@@ -324,5 +324,4 @@ class ForceTrackingEnclose(StepwiseSkill):
         self.write("trajectory", self.visited)
         self.write("forces", self.forces)
         self.write("peak_force_px", self.peak)
-        timed_out = self.clock_s() > self._deadline
-        self.write("stopped_by", "end" if ok else self.why or ("timeout" if timed_out else "halted"))
+        self.write("stopped_by", "end" if ok else self.why or ("timeout" if self.timed_out else "halted"))

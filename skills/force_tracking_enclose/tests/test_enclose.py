@@ -154,6 +154,14 @@ def test_a_walk_the_strip_holds_back_says_so(tmp_path, vtbt_harness):
     assert res.outputs["peak"] < 25.0  # under the force limit: not what stopped it
 
 
+def test_a_walk_out_of_time_says_so(tmp_path, vtbt_harness):
+    (tmp_path / "path.yaml").write_text(PATH)
+    res = vtbt_harness.run_tree(grasp_then(enclose("fixed", str(tmp_path / "path.yaml"), timeout_s=1.0)),
+                                robot=strip_setup(tmp_path / "s", 2e5), max_time_s=60)
+    assert res.status == "FAILURE" and "timed out" in res.reason, res.reason
+    assert res.outputs["stopped_by"] == "timeout"
+
+
 @pytest.fixture(scope="module")
 def learned(tmp_path_factory):
     """On the 'trained' strip: dataset D on a 1 cm grid, N_o, and the demonstration's force."""
