@@ -134,12 +134,14 @@ def test_an_anchored_walk_starts_at_its_grasp_and_then_runs_where_the_demonstrat
         vtbt_harness.run_tree(tree, robot=strip_setup(tmp_path / "s2", 2e5), max_time_s=5)
 
 
-def test_force_limit_stops_the_arm_and_fails(tmp_path, vtbt_harness):
+@pytest.mark.parametrize("params, said, stopped_by", [({"force_limit_px": 1.5}, "over the limit", "force_limit"),
+                                                     ({"timeout_s": 1.0}, "timed out", "timeout")])
+def test_force_limit_or_timeout_stops_the_arm_and_fails(params, said, stopped_by, tmp_path, vtbt_harness):
     (tmp_path / "path.yaml").write_text(PATH)
-    res = vtbt_harness.run_tree(grasp_then(enclose("fixed", str(tmp_path / "path.yaml"), force_limit_px=1.5)),
+    res = vtbt_harness.run_tree(grasp_then(enclose("fixed", str(tmp_path / "path.yaml"), **params)),
                                 robot=strip_setup(tmp_path / "s", 2e5), max_time_s=60)
-    assert res.status == "FAILURE" and "over the limit" in res.reason, res.reason
-    assert res.outputs["stopped_by"] == "force_limit"
+    assert res.status == "FAILURE" and said in res.reason, res.reason
+    assert res.outputs["stopped_by"] == stopped_by
 
 
 def test_a_walk_the_strip_holds_back_says_so(tmp_path, vtbt_harness):
@@ -152,14 +154,6 @@ def test_a_walk_the_strip_holds_back_says_so(tmp_path, vtbt_harness):
     assert res.status == "FAILURE" and "did not settle" in res.reason, res.reason
     assert res.outputs["stopped_by"] == "held_back"
     assert res.outputs["peak"] < 25.0  # under the force limit: not what stopped it
-
-
-def test_a_walk_out_of_time_says_so(tmp_path, vtbt_harness):
-    (tmp_path / "path.yaml").write_text(PATH)
-    res = vtbt_harness.run_tree(grasp_then(enclose("fixed", str(tmp_path / "path.yaml"), timeout_s=1.0)),
-                                robot=strip_setup(tmp_path / "s", 2e5), max_time_s=60)
-    assert res.status == "FAILURE" and "timed out" in res.reason, res.reason
-    assert res.outputs["stopped_by"] == "timeout"
 
 
 @pytest.fixture(scope="module")
