@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from vtbt.perception.edge_profile import Box, edge_drift, edge_profile, frame_points
+from vtbt.perception.edge_profile import Box, edge_drift, edge_point, edge_profile, frame_points
 from vtbt.robot.messages import CameraFrame
 
 
@@ -55,3 +55,17 @@ def test_edge_profile_refuses_what_it_cannot_use():
         frame_points(CameraFrame(0.0, frame.rgb, None, frame.K, frame.X_WC), Box((0, -1, 0), (1, 1, 1)))
     with pytest.raises(ValueError, match="side must be"):
         edge_profile(np.zeros((1, 3)), np.array([0.0]), side=0)
+
+
+def test_edge_point_gives_the_edge_its_depth():
+    P = frame_points(shirt_in_front_of_a_wall(), Box((0.52, -0.10, 0.25), (1.0, 0.04, 0.62)))
+    pixel_m = 1.1 / 300.0
+    e = edge_point(P, 0.40)
+    assert e[0] == pytest.approx(0.70, abs=2 * pixel_m) and e[1] == pytest.approx(0.0, abs=1e-6) and e[2] == 0.40
+    # a fold 5 cm behind, hanging 2 cm further out: the edge is the fold's, at its depth, not the plane's
+    fold = np.array([[0.68 + 0.002 * i, 0.05, 0.40 + 0.001 * j] for i in range(5) for j in range(-3, 4)])
+    e = edge_point(np.vstack([P, fold]), 0.40)
+    assert e[0] == pytest.approx(0.68) and e[1] == pytest.approx(0.05)
+    assert edge_point(P, 0.70) is None  # no cloth at that height
+    with pytest.raises(ValueError, match="side must be"):
+        edge_point(P, 0.40, side=0)

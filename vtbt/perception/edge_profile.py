@@ -56,6 +56,23 @@ def edge_profile(points: np.ndarray, heights: np.ndarray, band_m: float = 0.005,
     return out
 
 
+def edge_point(points: np.ndarray, z: float, band_m: float = 0.01, near_m: float = 0.01, side: int = -1) -> np.ndarray | None:
+    """Where the edge is at height ``z``, depth included: the outermost x of the points within
+    ``band_m`` of ``z`` and the median y (world) of those within ``near_m`` of it; None where no
+    point is. A hanging shirt's edge is not in the hanger plane (its drooped half hangs several
+    centimetres in front of or behind it, shirt by shirt), and fingers closing across that plane
+    pinch the edge only where they close round it."""
+    if side not in (-1, 1):
+        raise ValueError(f"side must be -1 or +1, got {side}")
+    points = np.asarray(points, float).reshape(-1, 3)
+    band = points[np.abs(points[:, 2] - z) <= band_m]
+    if not len(band):
+        return None
+    x = band[:, 0].min() if side < 0 else band[:, 0].max()
+    near = band[np.abs(band[:, 0] - x) <= near_m]
+    return np.array([x, float(np.median(near[:, 1])), z])
+
+
 def edge_drift(heights: np.ndarray, edge_x: np.ndarray, reach_m: float) -> np.ndarray:
     """How far (m) the edge moves over heights within ``reach_m`` of each height (max - min, NaN
     where the profile has a gap there or does not reach that far): what a search line moved by up

@@ -1,0 +1,61 @@
+"""search_line_from_view: Algorithm 1's range from the front camera, on the simulated hanging stations."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import mujoco
+import numpy as np
+import pytest
+
+STATIONS = Path(__file__).resolve().parents[1] / "robots" / "tshirt_hanging"
+READY = {"skill": "move_to_pose", "inputs": {"position": [0.46, -0.03, 0.46], "rpy_deg": [0.0, 90.0, 0.0]}}
+LOOK = {"skill": "look_at", "params": {"camera": "front"}, "outputs": {"frame": "{view}"}}
+BOX = {"box_lo": [0.52, -0.14, 0.25], "box_hi": [1.0, 0.10, 0.62]}  # the tree's: below the hanger, right of the fingers
+
+
+def _range(line, **params):
+    return {"skill": "search_line_from_view", "params": {**BOX, **params},
+            "inputs": {"frame": "{view}", "line": line},
+            "outputs": {"x_left": "{x_left}", "x_right": "{x_right}", "edge": "{edge}"}}
+
+
+def _cloth(backend) -> np.ndarray:
+    m, d = backend.model, backend.data
+    f = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_FLEX, "shirt")
+    return d.flexvert_xpos[m.flex_vertadr[f]: m.flex_vertadr[f] + m.flex_vertnum[f]].copy()
+
+
+@pytest.mark.parametrize("station", ["setup.yaml", "stiff_large.yaml"])
+def test_the_range_brackets_the_edge_where_it_hangs(vtbt_harness, station):
+    """The medium's side seam hangs in front of the hanger plane, stiff large's behind it: the
+    range is at the edge's depth, bracketing the leftmost cloth at the line's height."""
+    from vtbt.backends.mujoco.backend import MujocoBackend
+
+    b = MujocoBackend(robot=str(STATIONS / station))
+    line = [0.58, -0.03, 0.41]
+    res = vtbt_harness.run_tree({"tree": "see", "root": {"sequence": [READY, LOOK, _range(line)]}},
+                                backend=b, max_time_s=20.0)
+    assert res.status == "SUCCESS", res.reason
+    P = _cloth(b)
+    band = P[np.abs(P[:, 2] - 0.41) < 0.025]  # the mesh is 3 cm coarse: the vertices about the line
+    edge = band[np.argmin(band[:, 0])]  # the cloth's own leftmost there
+    seen = np.asarray(res.outputs["edge"])
+    assert abs(seen[0] - edge[0]) < 0.01 and abs(seen[1] - edge[1]) < 0.015, (seen, edge)
+    assert abs(seen[1] - line[1]) > 0.02  # neither edge hangs where the nominal line runs
+    left, right = np.asarray(res.outputs["x_left"]), np.asarray(res.outputs["x_right"])
+    assert left[0] == pytest.approx(seen[0] - 0.03) and right[0] == pytest.approx(seen[0] + 0.05)
+    assert left[1] == right[1] == seen[1] and left[2] == right[2] == 0.41
+    assert not np.any((np.abs(P[:, 2] - 0.41) < 0.01) & (np.abs(P[:, 1] - seen[1]) < 0.03) & (P[:, 0] < left[0]))
+
+
+def test_no_garment_at_the_height_or_too_far_off_the_line_fails_and_says_why(vtbt_harness):
+    station = str(STATIONS / "setup.yaml")
+    high = vtbt_harness.run_tree({"tree": "see", "root": {"sequence": [READY, LOOK, _range([0.58, -0.03, 0.80])]}},
+                                 robot=station, max_time_s=20.0)
+    assert high.status == "FAILURE" and "no garment seen" in high.reason and "0.800" in high.reason, high.reason
+    assert "x_left" not in high.outputs
+    far = vtbt_harness.run_tree({"tree": "see", "root": {"sequence": [READY, LOOK,
+                                                                      _range([0.58, 0.10, 0.41], max_shift_m=0.05)]}},
+                                robot=station, max_time_s=20.0)
+    assert far.status == "FAILURE" and "max_shift_m" in far.reason, far.reason
