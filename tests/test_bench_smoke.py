@@ -184,6 +184,22 @@ def test_shirt_edges_bench_prints_the_edge_per_height(capsys):
     assert "must be under" in capsys.readouterr().err
 
 
+def test_shirt_edges_at_one_height_gives_the_edge_its_depth_and_the_cloth_it_is(capsys):
+    """``--at``: the camera's edge (x and depth) beside the scene's leftmost cloth vertex there; on the
+    medium at the search line's height they agree within the 3 cm mesh, and it is the side seam."""
+    import re
+
+    edges = bench_script("shirt_edges")
+    assert edges.main(["--seeds", "0", "--at", "0.41"]) == 0
+    line = capsys.readouterr().out.strip()
+    m = re.fullmatch(r"medium seed 0: seen x (\S+) y (\S+); the scene's leftmost: the (\w+) at column (\d+), row (\d+), "
+                     r"x (\S+) y (\S+)", line)
+    assert m, line
+    seen_x, seen_y, layer, column, _, x, y = m.groups()
+    assert abs(float(seen_x) - float(x)) < 0.01 and abs(float(seen_y) - float(y)) < 0.015, line
+    assert layer == "seam" and column == "0" and float(seen_y) < -0.02, line  # in front of the hanger plane
+
+
 def test_hanging_walks_says_what_the_pinch_holds():
     """The grasp line names the cloth held (layer, column, row) and the collar's end's distance,
     read from the shirt's own mesh: on the shirt as built, a grasp at its left shoulder corner holds

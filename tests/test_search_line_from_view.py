@@ -59,3 +59,14 @@ def test_no_garment_at_the_height_or_too_far_off_the_line_fails_and_says_why(vtb
                                                                       _range([0.58, 0.10, 0.41], max_shift_m=0.05)]}},
                                 robot=station, max_time_s=20.0)
     assert far.status == "FAILURE" and "max_shift_m" in far.reason, far.reason
+
+
+def test_an_edge_near_the_line_is_left_to_the_touch_search(vtbt_harness):
+    """Within keep_within_m of the line's depth the range is not written: wired to the nominal
+    range's own keys (as the hanging tree wires it), the nominal range stays."""
+    nominal = {"x_left": [0.58, -0.03, 0.41], "x_right": [0.74, -0.03, 0.41]}
+    res = vtbt_harness.run_tree({"tree": "see", "root": {"sequence": [READY, LOOK, _range("{x_left}", keep_within_m=0.1)]}},
+                                robot=str(STATIONS / "setup.yaml"), blackboard=nominal, max_time_s=20.0)
+    assert res.status == "SUCCESS", res.reason
+    assert res.outputs["x_left"] == nominal["x_left"] and res.outputs["x_right"] == nominal["x_right"]
+    assert res.outputs["edge"][1] != -0.03 and res.outputs["edge"][2] == 0.41

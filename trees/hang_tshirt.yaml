@@ -2,7 +2,8 @@ tree: hang_tshirt
 description: >
   The T-shirt paper's pipeline (Sec. III): the hanger's right half is inside the shirt and its
   other end is free; the shirt's left half hangs below it. Find the shirt's edge on a search line
-  by touch (Algorithm 1, retried once from a wider range) and keep the confirming probe, 1.5 cm
+  by touch (Algorithm 1, retried once from a wider range; where the front camera sees the edge hang
+  4 cm or more in front of or behind the line, the range is taken about it, at its depth) and keep the confirming probe, 1.5 cm
   inside the edge, closed as the grasp (one pad feels no shirt: regrasp 1 cm further in; search once
   more if that fails too), walk the enclosing trajectory tracking the demonstration's shear
   (Algorithm 2; the force limit stops it and releases the shirt safely; the shirt slipping out of
@@ -20,7 +21,7 @@ blackboard:
   search_left: [0.58, -0.03, 0.41]  # Algorithm 1's x_left: surely no shirt between the fingers
   search_right: [0.74, -0.03, 0.41] # x_right: surely shirt
   wide_left: [0.55, -0.03, 0.41]    # the retry's wider range
-  wide_right: [0.78, -0.03, 0.41]   # (the search line runs 3 cm in front of the hanger plane, where the drooped half hangs)
+  wide_right: [0.78, -0.03, 0.41]   # (nominal: the camera moves all four to the edge it sees at this height, and to its depth)
   tool: [0.0, 90.0, 0.0]            # fingers pointing +x along the search line, closing across the hanger plane
   hanger_centre: [0.70, 0.0, 0.70]  # the hanger as the other hand holds it (known: Sec. III-B)
   free_tip: [0.53, 0.0, 0.65]       # its free (left) arm's tip
@@ -38,6 +39,24 @@ root:
       name: see_the_bare_arm
       params: {camera: front}
       outputs: {frame: "{bare_view}"}
+    - name: search_where_the_edge_hangs  # an edge hanging 4 cm or more off the line's depth: the camera gives Algorithm 1's
+                                         # range there (Sec. III-C); nearer, the fingers close round it (the medium's seam, 1.5-3 cm)
+      fallback:
+        - name: ranges_from_view
+          sequence:
+            - skill: search_line_from_view
+              name: range_from_view
+              params: {box_lo: [0.52, -0.14, 0.25], box_hi: [1.0, 0.10, 0.62], keep_within_m: 0.04}   # below the hanger, right of the fingers
+              inputs: {frame: "{bare_view}", line: "{search_left}"}
+              outputs: {x_left: "{search_left}", x_right: "{search_right}", edge: "{seen_edge}"}
+            - skill: search_line_from_view
+              name: wider_range_from_view
+              params: {box_lo: [0.52, -0.14, 0.25], box_hi: [1.0, 0.10, 0.62], keep_within_m: 0.04, left_m: 0.05, right_m: 0.09}
+              inputs: {frame: "{bare_view}", line: "{wide_left}"}
+              outputs: {x_left: "{wide_left}", x_right: "{wide_right}"}
+        - skill: log
+          name: keep_the_nominal_line
+          params: {message: "the camera does not see the shirt's edge at the search height: searching the nominal line"}
     - name: find_and_grasp
       retry:
         name: search_and_grasp

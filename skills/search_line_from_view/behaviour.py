@@ -7,9 +7,11 @@ of or behind it the edge hangs differs shirt by shirt (measured on the hanging s
 move to the ready pose: the medium's side seam 4-6 cm in front, stiff large's 6 cm behind, soft
 small's and soft large's leftmost cloth, their back, near the plane). Fingers closing across the
 plane at a fixed depth pinch the edge only where it hangs between them; elsewhere they push it
-aside and the search ends centimetres further in, on another part of the shirt. The garment is
-told from the rest of the view by where it is (a box the hanger's known pose gives), not by its
-colour.
+aside and the search ends centimetres further in, on another part of the shirt (stiff large, its
+seam 9 cm behind the line: the back, 8 cm further in). An edge nearer than ``keep_within_m``
+is left to the touch search on the nominal line (the medium's seam, 1.5-3 cm off it, is pinched
+there). The garment is told from the rest of the view by where it is (a box the hanger's known
+pose gives), not by its colour.
 """
 
 from __future__ import annotations
@@ -26,7 +28,8 @@ from vtbt.perception.edge_profile import Box, edge_point, frame_points
 @register_skill("search_line_from_view")
 class SearchLineFromView(Skill):
     """SUCCESS with ``x_left`` (``left_m`` outside the seen edge), ``x_right`` (``right_m`` inside
-    it) and ``edge``, all at the height of ``line`` and the edge's depth; FAILURE when the frame
+    it) and ``edge``, all at the height of ``line`` and the edge's depth (an edge within
+    ``keep_within_m`` of the line's depth: ``edge`` only); FAILURE when the frame
     has no depth, no garment is seen at that height, or the edge is more than ``max_shift_m`` in
     depth from ``line`` (the view is not of what the tree expects)."""
 
@@ -38,6 +41,8 @@ class SearchLineFromView(Skill):
         "left_m": Param("float", 0.03, "x_left this far outside the seen edge (surely no garment)", range=(0.0, 0.5)),
         "right_m": Param("float", 0.05, "x_right this far inside it (surely garment)", range=(0.005, 0.5)),
         "max_shift_m": Param("float", 0.1, "the edge's depth this far at most from line's", range=(0.0, 1.0)),
+        "keep_within_m": Param("float", 0.0, "an edge seen within this of the line's depth is left to the touch search "
+                               "alone: x_left and x_right are not written (wired to the nominal range's keys, it is kept)", range=(0.0, 1.0)),
         "side": Param("int", -1, "which edge: -1 the one at least x, +1 at greatest x", choices=(-1, 1)),
     }
     inputs = {
@@ -67,6 +72,8 @@ class SearchLineFromView(Skill):
                              f"from the search line's {line[1]:+.3f} (max_shift_m {self.p['max_shift_m']:g})")
         s = self.p["side"]
         self.write("edge", e.tolist())
+        if abs(e[1] - line[1]) <= self.p["keep_within_m"]:
+            return Status.SUCCESS  # the fingers close round it where the line runs
         self.write("x_left", [float(e[0] + s * self.p["left_m"]), float(e[1]), float(line[2])])
         self.write("x_right", [float(e[0] - s * self.p["right_m"]), float(e[1]), float(line[2])])
         return Status.SUCCESS

@@ -10,6 +10,11 @@ steps run (open, to the ready pose, the look at the bare arm), and that frame's 
 about the hanger plane, gives the edge per height. Printed per shirt: the edge x per seed and
 height, then per height the median over seeds, their spread (max - min) and the median drift
 over +-``--jitter`` (how far the edge moves when the search line does). ~15 s of a core per seed.
+
+``--at 0.41`` prints instead, per seed, the edge at that height with its depth (world y) as the
+camera sees it (``edge_point``, as the tree's ``search_line_from_view`` takes it) beside the scene's
+leftmost cloth vertex within 2.5 cm of that height (layer, column, row; x, y): how far in front of or
+behind the hanger plane the edge hangs, and which part of the shirt it is.
 """
 
 from __future__ import annotations
@@ -27,16 +32,45 @@ sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "tests" / "bench"))
 
 LOOK = "see_the_bare_arm"  # the tree's step that takes the frame (written to the blackboard as bare_view)
-# the cloth's region in the station: around the hanger plane (y = 0), below the hanger's arms,
-# right of the ready pose (the fingers), left of the clamp
-CLOTH_BOX = ((0.52, -0.10, 0.25), (1.0, 0.04, 0.62))
+# the cloth's region in the station: around the hanger plane (y = 0; stiff large's seam hangs 6 cm
+# behind it), below the hanger's arms, right of the ready pose (the fingers), left of the clamp
+CLOTH_BOX = ((0.52, -0.14, 0.25), (1.0, 0.10, 0.62))
 
 
 def edges(robot: str, seed: int, heights: np.ndarray) -> np.ndarray:
+    from vtbt.perception.edge_profile import edge_profile
+
+    return edge_profile(seen_cloth(robot, seed)[0], heights)
+
+
+def edge_at(robot: str, seed: int, z: float) -> str:
+    """The edge at height ``z`` as seen, beside the scene's leftmost cloth vertex near that height."""
+    import mujoco
+
+    from vtbt.backends.mujoco.garments import Hanger, shirt_mesh, shirt_of
+    from vtbt.perception.edge_profile import edge_point
+
+    P, backend = seen_cloth(robot, seed)
+    e = edge_point(P, z)
+    m, d = backend.model, backend.data
+    f = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_FLEX, "shirt")
+    V = d.flexvert_xpos[m.flex_vertadr[f]: m.flex_vertadr[f] + m.flex_vertnum[f]]
+    near = np.flatnonzero(np.abs(V[:, 2] - z) < 0.025)
+    seen = "no cloth seen" if e is None else f"seen x {e[0]:.3f} y {e[1]:+.3f}"
+    if not len(near):
+        return f"{seen}; no cloth vertex within 2.5 cm of z {z:.3f}"
+    i = near[np.argmin(V[near, 0])]
+    label = {v: k for k, v in shirt_mesh(shirt_of(m), Hanger()).index.items()}[int(i)]
+    layer = {"s": "seam", "f": "front", "b": "back"}[label[0]]
+    return f"{seen}; the scene's leftmost: the {layer} at column {label[1]}, row {label[2]}, x {V[i, 0]:.3f} y {V[i, 1]:+.3f}"
+
+
+def seen_cloth(robot: str, seed: int) -> tuple[np.ndarray, object]:
+    """The cloth's points in the tree's own look at the bare arm, and the backend at that moment."""
     from hanging_walks import Station
     from vtbt.bt.skill import _STORAGE
     from vtbt.errors import VtbtError
-    from vtbt.perception.edge_profile import Box, edge_profile, frame_points
+    from vtbt.perception.edge_profile import Box, frame_points
 
     st = Station(robot)
     names = [s.get("name") for s in st.grasp_steps]
@@ -47,7 +81,7 @@ def edges(robot: str, seed: int, heights: np.ndarray) -> np.ndarray:
     status, failed = st.tick(st.tree(st.grasp_steps[: names.index(LOOK) + 1]), 60.0)
     if status != "SUCCESS":
         raise VtbtError(f"seed {seed}: the steps up to '{LOOK}' did not succeed: {'; '.join(failed)}")
-    return edge_profile(frame_points(_STORAGE["/bare_view"], Box(*CLOTH_BOX)), heights)
+    return frame_points(_STORAGE["/bare_view"], Box(*CLOTH_BOX)), st.backend
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -61,7 +95,19 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--low", type=float, default=0.34, help="lowest height (world z, m)")
     ap.add_argument("--high", type=float, default=0.52, help="highest height (world z, m)")
     ap.add_argument("--jitter", type=float, default=JITTER_M, help="the search line's move either way (m)")
+    ap.add_argument("--at", type=float, default=None, metavar="Z",
+                    help="print the edge at this height with its depth, and the scene's leftmost cloth there")
     ns = ap.parse_args(argv)
+    if ns.at is not None:
+        os.environ.setdefault("MUJOCO_GL", "egl")
+        for shirt in ns.shirts:
+            for seed in ns.seeds:
+                try:
+                    print(f"{shirt} seed {seed}: {edge_at(_setup(shirt), seed, ns.at)}", flush=True)
+                except VtbtError as e:
+                    print(f"error: {shirt}: {e}", file=sys.stderr)
+                    return 1
+        return 0
     if not ns.low < ns.high:
         print(f"error: --low {ns.low} must be under --high {ns.high}", file=sys.stderr)
         return 2
