@@ -21,7 +21,7 @@ blackboard:
   search_left: [0.58, -0.03, 0.41]  # Algorithm 1's x_left: surely no shirt between the fingers
   search_right: [0.74, -0.03, 0.41] # x_right: surely shirt
   wide_left: [0.55, -0.03, 0.41]    # the retry's wider range
-  wide_right: [0.78, -0.03, 0.41]   # (nominal: the camera moves all four to the edge it sees at this height, and to its depth)
+  wide_right: [0.78, -0.03, 0.41]   # (nominal: an edge the camera sees hang 4 cm or more off this depth moves all four there)
   tool: [0.0, 90.0, 0.0]            # fingers pointing +x along the search line, closing across the hanger plane
   hanger_centre: [0.70, 0.0, 0.70]  # the hanger as the other hand holds it (known: Sec. III-B)
   free_tip: [0.53, 0.0, 0.65]       # its free (left) arm's tip
