@@ -4,7 +4,6 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import mujoco
 import numpy as np
 import pytest
 
@@ -21,9 +20,9 @@ def _range(line, **params):
 
 
 def _cloth(backend) -> np.ndarray:
-    m, d = backend.model, backend.data
-    f = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_FLEX, "shirt")
-    return d.flexvert_xpos[m.flex_vertadr[f]: m.flex_vertadr[f] + m.flex_vertnum[f]].copy()
+    from vtbt.robot.interfaces import SceneTruth
+
+    return backend.robot.part("truth", SceneTruth).read().vertices["shirt"]
 
 
 @pytest.mark.parametrize("station", ["setup.yaml", "stiff_large.yaml"])

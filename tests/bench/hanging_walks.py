@@ -292,20 +292,27 @@ def held_part(model: Any, vertices: np.ndarray, x_grasp: Any) -> dict[str, Any]:
     except ValueError:
         return {}
     mesh = shirt_mesh(shirt, Hanger())
-    label = {i: key for key, i in mesh.index.items()}
+    label = cloth_labels(mesh)
     d = np.linalg.norm(np.asarray(vertices, float) - np.asarray(x_grasp, float), axis=1)
     near = np.argsort(d)[:3]
     return {"nearest": [[*label[int(i)], round(100.0 * float(d[i]), 1)] for i in near],
             "collar_end_cm": round(100.0 * float(d[mesh.vertex(shirt.neck[0], 0)]), 1)}
 
 
+LAYERS = {"s": "seam", "f": "front", "b": "back"}  # a shirt vertex's layer, as the lines name it
+
+
+def cloth_labels(mesh: Any) -> dict[int, tuple[str, int, int]]:
+    """Each vertex of a ``ShirtMesh`` as (layer f/b/s, column from the left edge, row down from the shoulder)."""
+    return {i: key for key, i in mesh.index.items()}
+
+
 def held_text(held: dict[str, Any]) -> str:
     """``held_part`` as the tail of a grasp line (nothing for a station without a shirt)."""
     if not held:
         return ""
-    layer = {"s": "seam", "f": "front", "b": "back"}
     first = held["nearest"][0]
-    return (f"; holds the {layer[first[0]]} at column {first[1]}, row {first[2]} ({first[3]:.1f} cm), "
+    return (f"; holds the {LAYERS[first[0]]} at column {first[1]}, row {first[2]} ({first[3]:.1f} cm), "
             f"the collar's end {held['collar_end_cm']:.1f} cm away")
 
 

@@ -45,28 +45,24 @@ def edges(robot: str, seed: int, heights: np.ndarray) -> np.ndarray:
 
 def edge_at(robot: str, seed: int, z: float) -> str:
     """The edge at height ``z`` as seen, beside the scene's leftmost cloth vertex near that height."""
-    import mujoco
-
+    from hanging_walks import LAYERS, cloth_labels
     from vtbt.backends.mujoco.garments import Hanger, shirt_mesh, shirt_of
     from vtbt.perception.edge_profile import edge_point
 
-    P, backend = seen_cloth(robot, seed)
+    P, st = seen_cloth(robot, seed)
     e = edge_point(P, z)
-    m, d = backend.model, backend.data
-    f = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_FLEX, "shirt")
-    V = d.flexvert_xpos[m.flex_vertadr[f]: m.flex_vertadr[f] + m.flex_vertnum[f]]
+    V = st.truth().vertices["shirt"]
     near = np.flatnonzero(np.abs(V[:, 2] - z) < 0.025)
     seen = "no cloth seen" if e is None else f"seen x {e[0]:.3f} y {e[1]:+.3f}"
     if not len(near):
         return f"{seen}; no cloth vertex within 2.5 cm of z {z:.3f}"
     i = near[np.argmin(V[near, 0])]
-    label = {v: k for k, v in shirt_mesh(shirt_of(m), Hanger()).index.items()}[int(i)]
-    layer = {"s": "seam", "f": "front", "b": "back"}[label[0]]
-    return f"{seen}; the scene's leftmost: the {layer} at column {label[1]}, row {label[2]}, x {V[i, 0]:.3f} y {V[i, 1]:+.3f}"
+    layer, column, row = cloth_labels(shirt_mesh(shirt_of(st.backend.model), Hanger()))[int(i)]
+    return f"{seen}; the scene's leftmost: the {LAYERS[layer]} at column {column}, row {row}, x {V[i, 0]:.3f} y {V[i, 1]:+.3f}"
 
 
 def seen_cloth(robot: str, seed: int) -> tuple[np.ndarray, object]:
-    """The cloth's points in the tree's own look at the bare arm, and the backend at that moment."""
+    """The cloth's points in the tree's own look at the bare arm, and the station at that moment."""
     from hanging_walks import Station
     from vtbt.bt.skill import _STORAGE
     from vtbt.errors import VtbtError
@@ -81,7 +77,7 @@ def seen_cloth(robot: str, seed: int) -> tuple[np.ndarray, object]:
     status, failed = st.tick(st.tree(st.grasp_steps[: names.index(LOOK) + 1]), 60.0)
     if status != "SUCCESS":
         raise VtbtError(f"seed {seed}: the steps up to '{LOOK}' did not succeed: {'; '.join(failed)}")
-    return frame_points(_STORAGE["/bare_view"], Box(*CLOTH_BOX)), st.backend
+    return frame_points(_STORAGE["/bare_view"], Box(*CLOTH_BOX)), st
 
 
 def main(argv: list[str] | None = None) -> int:
