@@ -78,14 +78,14 @@ def test_hanging_walks_bench_checks_its_variants_file(tmp_path, capsys):
     assert walks.load_variants(None, {"method"}) == {"shipped": {}, "fixed": {"method": "fixed"}}
     # --rest: skill node name -> its params, both checked against the tree and the skill
     for text, said in (("again: {walk_9: {reach: 1.1}}\n", "variant 'again': the tree has no skill node named 'walk_9'"),
-                       ("again: {walk_2: {reachh: 1.1}}\n", "node 'walk_2': force_tracking_enclose has no param reachh"),
-                       ("again: {walk_2: 1.1}\n", "node 'walk_2': expected a mapping of params")):
+                       ("again: {walk: {reachh: 1.1}}\n", "node 'walk': force_tracking_enclose has no param reachh"),
+                       ("again: {walk: 1.1}\n", "node 'walk': expected a mapping of params")):
         bad.write_text(text)
         assert walks.main(["--rest", "--variants", str(bad), "--out", str(tmp_path / "out")]) == 2
         err = capsys.readouterr().err
         assert str(bad) in err and said in err, err
-    bad.write_text("again: {walk_2: {reach: 1.15, plane_y: 0.0}, lower_it_back: {plane_y: 0.0}}\n")
-    assert walks.load_variants(str(bad), set(), rest=True)["again"]["walk_2"]["reach"] == 1.15
+    bad.write_text("again: {walk: {reach: 1.15, plane_y: 0.0}, release: {width_m: 0.05}}\n")
+    assert walks.load_variants(str(bad), set(), rest=True)["again"]["walk"]["reach"] == 1.15
     # --grasp-param: a node before the grasp (a decorator's one skill too) and a param its skill has
     for item, said in (("search.grasp_offst=0.005", "tactile_binary_search_grasp has no param grasp_offst"),
                        ("walk.reach=1.1", "no skill node named 'walk' before the grasp"),

@@ -7,9 +7,8 @@ description: >
   inside the edge, closed as the grasp (one pad feels no shirt: regrasp 1 cm further in; search once
   more if that fails too), walk the enclosing trajectory tracking the demonstration's shear
   (Algorithm 2; the force limit stops it and releases the shirt safely; the shirt slipping out of
-  the pinch stops it too, and the scene decides whether it hangs) while the front camera watches the free arm: still bare at the top of the lift, the
-  collar missed the tip, so lower the shirt back along the path and walk once more, reaching
-  15 % further out from the grasp, 0.75 cm nearer the hanger plane. Release (opening the fingers
+  the pinch stops it too, and the scene decides whether it hangs) to its end, the collar carried back over the free arm.
+  Release (opening the fingers
   only 3 cm, so they do not sweep the collar off the arm), draw the fingers out, report what the
   camera sees, and check from the scene that the shirt hangs on both hanger arms.
 robot: tshirt_hanging
@@ -25,7 +24,6 @@ blackboard:
   tool: [0.0, 90.0, 0.0]            # fingers pointing +x along the search line, closing across the hanger plane
   hanger_centre: [0.70, 0.0, 0.70]  # the hanger as the other hand holds it (known: Sec. III-B)
   free_tip: [0.53, 0.0, 0.65]       # its free (left) arm's tip
-  seen_at_the_top: -1.0             # set by the camera's watch at the top of the lift (-1: not judged)
   pinch_slipped: false              # set by the watch beside a walk: the shirt slipped out of the pinch
 root:
   name: hang_tshirt
@@ -66,14 +64,16 @@ root:
               - name: search
                 timeout:
                   skill: tactile_binary_search_grasp
-                  params: {close_width_m: 0.0008, force_n: 10.0, retreat: true, verify_right: false, hold: true, grasp_offset_m: 0.015}
+                  params: {close_width_m: 0.0008, force_n: 20.0, retreat: true, verify_right: false, hold: true, grasp_offset_m: 0.015}
+                  # 20 N, well inside the 2F-140's range: the pinch then holds 2 x 0.8 x 20 = 32 N of pull before the shirt
+                  # slips out (at 10 N seed 0's walks slipped out or missed on every plane tried; at 20 N three of four hang it)
                   inputs: {x_left: "{search_left}", x_right: "{search_right}", rpy_deg: "{tool}"}
                   outputs: {x_grasp: "{x_grasp}", probes: "{probes}"}
                 seconds: 90
               - name: search_again_wider
                 timeout:
                   skill: tactile_binary_search_grasp
-                  params: {close_width_m: 0.0008, force_n: 10.0, retreat: true, verify_right: false, hold: true, grasp_offset_m: 0.015}
+                  params: {close_width_m: 0.0008, force_n: 20.0, retreat: true, verify_right: false, hold: true, grasp_offset_m: 0.015}
                   inputs: {x_left: "{wide_left}", x_right: "{wide_right}", rpy_deg: "{tool}"}
                   outputs: {x_grasp: "{x_grasp}", probes: "{probes}"}
                 seconds: 90
@@ -93,7 +93,7 @@ root:
                     outputs: {reached_position: "{x_grasp}"}
                   - skill: close_gripper
                     name: close_further_in
-                    params: {force_n: 10.0, expect_object: false}
+                    params: {force_n: 20.0, expect_object: false}
                   - skill: cloth_held
                     name: deeper_grasp_felt
                     params: {pads: [left_pad, right_pad], locks: [cloth_lock], hold_s: 0.3, timeout_s: 2.0}
@@ -110,11 +110,12 @@ root:
       fallback:
         - name: enclose
           timeout:
-            name: walk_and_measure
-            parallel:
+            name: walk_and_measure       # walked to its end: no camera watch at the top of the lift any more (with a 20 N pinch
+            parallel:                    # seed 0's collar passes behind the tip there and the carry back over the arm hangs it;
+                                         # lowered and walked again instead, it missed; at 10 N no walk again hung a bench run)
               - skill: force_tracking_enclose
                 name: walk
-                params:                      # the second walk (below) takes the same, shifted
+                params:
                   method: tracking
                   demo: skills/force_tracking_enclose/data/demo_medium.npz
                   field: skills/force_tracking_enclose/data/field_medium.pt
@@ -122,8 +123,8 @@ root:
                   plane_y: 0.015             # 1.5 cm behind the hanger plane: the collar's back layer must pass behind the free tip
                                              # (measured on seeds 0-3: the fixed path hangs 2 here; the tracker 1, here as at y = 0)
                   waypoint_tolerance_m: 0.02 # a held shirt drags the arm 1-2 cm off a waypoint (the default 3 mm aborts such walks)
-                  force_limit_px: 14.0       # protects the gel; it does not catch a slip of the pinch (2 x 0.8 x 10 N = 16 N):
-                                             # measured, the mean read 3-7 px at 13-16 N (markers saturate where the shirt covers little of the gel)
+                  force_limit_px: 14.0       # protects the gel; it does not catch a slip of the pinch (2 x 0.8 x 20 N = 32 N):
+                                             # measured at a 10 N grip, the mean read 3-7 px at 13-16 N (markers saturate where the shirt covers little of the gel)
                   # Algorithm 2 as the station needs it (the paper's defaults in vtbt skills force_tracking_enclose):
                   min_force_px: 1.5        # the grasp alone reads 0.2-0.6 px: only a rising shear is evidence for Eq. 3
                   fit_informative_only: true
@@ -133,7 +134,7 @@ root:
                   max_step_m: 0.02
                   max_shift_m: 0.03        # D's walks are shifted +-3 cm: beyond, the field extrapolates
                   above_px: 3.0            # move the path only to pull less than the demonstration, and only where the
-                                           # field predicts 3 px over it: far over its validation RMSE (0.19 px), so its own error does not move it
+                                           # field predicts 3 px over it: far over its validation RMSE (0.23 px), so its own error does not move it
                   rebase: true             # compare shear relative to the grasp's: a pinch that already reads 4.6 px
                                            # (seed 2; the demonstration's read 0.3) made the tracker pull less all the way
                   timeout_s: 300.0
@@ -146,63 +147,11 @@ root:
                 name: still_pinched
                 params: {pads: [], locks: [cloth_lock], hold_s: 0.0, timeout_s: 1.0, watch: true}
                 outputs: {slipped: "{pinch_slipped}"}
-              - skill: arm_covered       # the front camera at the top of the lift: the collar has passed the tip by then
-                name: watch_the_free_arm
-                params: {after_z_m: 0.72, delay_s: 1.0}   # the path tops out at 0.77 (0.75-0.79 as the bench moves the search line)
-                inputs: {root: "{hanger_centre}", tip: "{free_tip}", reference: "{bare_view}"}
-                outputs: {covered: "{seen_at_the_top}"}
             success: one
           seconds: 330
-        - name: lower_and_walk_again     # the arm was still bare at the top: the collar went past the tip outside it
-          sequence:
-            - condition: "{seen_at_the_top} >= 0 and {seen_at_the_top} < 0.5 and not {pinch_slipped}"
-              name: the_collar_missed_the_tip
-            - skill: retrace_path
-              name: lower_it_back
-              params: {plane_y: 0.0075, rpy_deg: [0.0, 90.0, 0.0]}
-              inputs: {trajectory: "{trajectory}"}
-            - skill: cloth_held          # measured on seed 3: the shirt can slip out on the way (the second walk then pulls nothing)
-              name: still_held
-              params: {pads: [left_pad, right_pad], locks: [cloth_lock], hold_s: 0.3, timeout_s: 2.0}
-            - name: walk_again
-              timeout:
-                name: walk_and_measure_again
-                parallel:
-                  - skill: force_tracking_enclose
-                    name: walk_2
-                    params:                  # the first walk's, reaching 15 % further out from the grasp (the collar's
-                      method: tracking       # end lags the pinch 5-8 cm: the same path brought it back to the same miss)
-                      reach: 1.15            # and 0.75 cm nearer the hanger plane, where the lowered shirt's layers part
-                      demo: skills/force_tracking_enclose/data/demo_medium.npz   # round the tip (measured from one
-                      field: skills/force_tracking_enclose/data/field_medium.pt  # grasp on seed 0: so it hangs; at
-                      rpy_deg: [0.0, 90.0, 0.0]                                  # 0.015 or 0 the arm ends outside it;
-                      plane_y: 0.0075                          # seed 2, which the old 2.5 cm offset hung, then misses)
-                      waypoint_tolerance_m: 0.02
-                      force_limit_px: 14.0
-                      min_force_px: 1.5
-                      fit_informative_only: true
-                      prior_points: 2
-                      forget: 0.7
-                      horizon: 10
-                      max_step_m: 0.02
-                      max_shift_m: 0.03
-                      above_px: 3.0
-                      rebase: true
-                      timeout_s: 300.0
-                    inputs: {x_grasp: "{x_grasp}"}
-                    outputs: {peak_force_px: "{peak_force_px_2}", trajectory: "{trajectory_2}", forces: "{forces_2}", x_end: "{x_end}"}
-                  - skill: collar_margin
-                    name: margin_2
-                    outputs: {margin_m: "{margin_m}", free_arm_inside: "{free_arm_inside}", collar_at_top: "{collar_at_top_2}"}
-                  - skill: cloth_held
-                    name: still_pinched_2
-                    params: {pads: [], locks: [cloth_lock], hold_s: 0.0, timeout_s: 1.0, watch: true}
-                    outputs: {slipped: "{pinch_slipped}"}
-                success: one
-              seconds: 330
         - name: slipped_out              # the shirt slipped out of the pinch on a walk: nothing is left to walk with,
           sequence:                      # so release and let the scene say whether it hangs (measured with a wider
-            - condition: "{pinch_slipped}"   # tracker: a stiff large shirt that slipped out on its second walk hung)
+            - condition: "{pinch_slipped}"   # tracker: a stiff large shirt that slipped out on a walk hung)
               name: the_shirt_slipped_out
             - skill: log
               name: report_slip

@@ -7,8 +7,8 @@ fixed-position trajectory, from the same seeded start state and the same search-
 hangs on both hanger arms after release, judged from the simulation state. The margin is
 ``collar_margin``'s reading (the collar end past the free tip when the gripper reaches the tip's
 height); each run in ``results.json`` also keeps how much of the free arm was inside the shirt as
-it was let go (``free_arm_inside``), what the front camera made of it (``free_arm_covered``) and
-whether the tree walked a second time after the camera saw the collar miss the tip
+it was let go (``free_arm_inside``), what the front camera made of it (``free_arm_covered``) and,
+for a tree that walks a second time (the shipped one no longer does), whether it did
 (``walked_again``; the peak shear is then the larger of the two walks', and the second walk's
 profile is kept beside the first's, which Fig. 10 shows). Per-step compute of the
 tracking update (Eq. 3 + Eq. 4) is timed in this process on the shipped field and demonstration.
@@ -60,7 +60,7 @@ def run_search_dz(run: int, jitter: float = JITTER_M) -> float:
 def tree_for(doc: dict, method: str, search_dz: float) -> dict:
     """The task tree with the enclosing method chosen and the search line moved by ``search_dz``."""
     doc = copy.deepcopy(doc)
-    for walk in walk_nodes(doc):  # the walk and, after a miss, the walk again
+    for walk in walk_nodes(doc):  # every walk the tree has (a walk again too, if it has one)
         walk["params"] = {**walk.get("params", {}), "method": method}
     doc["blackboard"] = search_line_raised(doc.get("blackboard", {}), search_dz)
     return doc

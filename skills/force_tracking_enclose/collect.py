@@ -108,7 +108,7 @@ def watch_node(doc: dict) -> dict:
 
 
 def walk_nodes(node: Any) -> list[dict]:
-    """Every ``force_tracking_enclose`` node of a tree (the walk, and the walk again after a miss)."""
+    """Every ``force_tracking_enclose`` node of a tree (the walk, and any walk again a tree adds)."""
     return skill_nodes(node, "force_tracking_enclose")
 
 

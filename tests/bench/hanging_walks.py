@@ -13,17 +13,17 @@ tree's ``walk`` node's params, e.g.::
     wider: {method: fixed, demo: my_path.yaml, plane_y: 0.0}
 
 Each variant is walked, released, the fingers drawn out and the shirt left to settle (the tree's
-own ``release``, ``draw_fingers_out``, ``let_it_settle`` and ``hangs_on_both_arms``); the camera
-watch and the walk again are left out. Printed: per seed the grasp, per variant the verdict, the
+own ``release``, ``draw_fingers_out``, ``let_it_settle`` and ``hangs_on_both_arms``); the tree's
+watches beside the walk are left out. Printed: per seed the grasp, per variant the verdict, the
 safety margin, the part of the free arm inside the shirt at the release and the peak shear; at the
 end, per variant, how many of its walks hung and from which seeds.
 ``--trace`` also keeps the cloth's vertices and the tool every second (``s<seed>_<variant>.npz``).
 
-``--rest`` runs the whole rest of the tree instead (camera watch, lowering back and walking again
-included), and a variant maps skill node names to the params it changes in them, e.g.::
+``--rest`` runs the whole rest of the tree instead (its watches beside the walk and what it does
+after them included), and a variant maps skill node names to the params it changes in them, e.g.::
 
     shipped: {}
-    reach_again: {walk_2: {reach: 1.15, offset_m: [0.0, 0.0], plane_y: 0.0}}
+    reach_further: {walk: {reach: 1.15}, release: {width_m: 0.05}}
 
 Each grasp line also says what the pinch holds (layer, column, row of the nearest cloth vertex,
 and the collar's end's distance); ``--grasp-only`` stops there.
@@ -431,8 +431,8 @@ def main(argv: list[str] | None = None) -> int:
                     help="change a param of a skill node before the grasp (YAML value; repeatable), "
                          "e.g. search.grasp_offset_m=0.005")
     ap.add_argument("--grasp-only", action="store_true", help="only grasp: print what each seed's grasp holds")
-    ap.add_argument("--rest", action="store_true", help="run all the tree does after the grasp (camera watch, walk "
-                                                        "again); variants: skill node name -> params")
+    ap.add_argument("--rest", action="store_true", help="run all the tree does after the grasp (its watches beside "
+                                                        "the walk too); variants: skill node name -> params")
     ns = ap.parse_args(argv)
     if ns.bench_runs is not None and (ns.search_z is not None or ns.seeds is not None):
         print("error: --bench-runs sets each run's seed and search line: give it without --seeds or --search-z",

@@ -10,14 +10,9 @@ def test_the_bench_tree_is_the_task_tree_with_the_method_and_the_search_height_c
     doc = task_tree()
     out = tree_for(doc, "fixed", -0.015)
     assert walk_node(out)["params"]["method"] == "fixed"
-    walks = walk_nodes(out)  # the walk, and the walk again after the camera saw the collar miss
-    assert [w["name"] for w in walks] == ["walk", "walk_2"] and all(w["params"]["method"] == "fixed" for w in walks)
-    first, second = (dict(w["params"]) for w in walk_nodes(doc))
-    assert second.pop("reach") > 1 and "reach" not in first  # the walk again reaches further out ...
-    assert second.pop("plane_y") < first.pop("plane_y")  # ... nearer the hanger plane ...
-    assert second == first  # ... and is otherwise the first walk: the tree spells its params out twice
-    assert walks[1]["outputs"]["forces"] != walks[0]["outputs"]["forces"]  # both profiles are kept
-    assert [w["params"]["method"] for w in walk_nodes(doc)] == ["tracking", "tracking"]  # the shipped tree is untouched
+    walks = walk_nodes(out)  # every walk of the tree (the shipped one has one: no walk again since the 20 N pinch)
+    assert [w["name"] for w in walks] == ["walk"] and all(w["params"]["method"] == "fixed" for w in walks)
+    assert [w["params"]["method"] for w in walk_nodes(doc)] == ["tracking"]  # the shipped tree is untouched
     for k in ("ready", "search_left", "search_right", "wide_left", "wide_right"):
         a, b = doc["blackboard"][k], out["blackboard"][k]
         assert a[:2] == b[:2] and abs(b[2] - (a[2] - 0.015)) < 1e-9
