@@ -269,7 +269,7 @@ def walk_variant(st: Station, seed: int, name: str, over: dict[str, Any], out: P
     get = lambda k: None if _STORAGE.get(k) is None else float(_STORAGE[k])  # noqa: E731
     return {"seed": seed, "variant": name, "status": status, "failed": failed, "left_arm_enclosed": bool(hung),
             "margin_m": get("/margin_m"), "free_arm_inside": get("/free_arm_inside"),
-            "peak_force_px": get("/peak_force_px"), "seen_at_the_top": get("/seen_at_the_top"),
+            "peak_force_px": get("/peak_force_px"),
             "walked_again": _STORAGE.get("/trajectory_2") is not None, "let_go": st.let_go,
             "collar_at_top": [_STORAGE[k] for k in ("/collar_at_top", "/collar_at_top_2")
                               if _STORAGE.get(k) is not None],
