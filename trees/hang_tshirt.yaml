@@ -44,12 +44,12 @@ root:
           sequence:
             - skill: search_line_from_view
               name: range_from_view
-              params: {box_lo: [0.52, -0.14, 0.25], box_hi: [1.0, 0.10, 0.62], keep_within_m: 0.04}   # below the hanger, right of the fingers
+              params: {box_lo: &box_lo [0.52, -0.14, 0.25], box_hi: &box_hi [1.0, 0.10, 0.62], keep_within_m: 0.04}   # below the hanger, right of the fingers
               inputs: {frame: "{bare_view}", line: "{search_left}"}
               outputs: {x_left: "{search_left}", x_right: "{search_right}", edge: "{seen_edge}"}
             - skill: search_line_from_view
               name: wider_range_from_view
-              params: {box_lo: [0.52, -0.14, 0.25], box_hi: [1.0, 0.10, 0.62], keep_within_m: 0.04, left_m: 0.05, right_m: 0.09}
+              params: {box_lo: *box_lo, box_hi: *box_hi, keep_within_m: 0.04, left_m: 0.05, right_m: 0.09}
               inputs: {frame: "{bare_view}", line: "{wide_left}"}
               outputs: {x_left: "{wide_left}", x_right: "{wide_right}"}
         - skill: log

@@ -160,6 +160,13 @@ class ForceTrackingEnclose(StepwiseSkill):
                            "motion fault: wrench or joint limits), timeout, or halted (by a guard beside it)"),
     }
 
+    @classmethod
+    def params_problems(cls, params: dict[str, Any]) -> list[tuple[str, str]]:
+        if params["below_px"] >= 0 and params["above_px"] < 0:
+            return [("below_px", "needs above_px >= 0 (with above_px -1 the paper's Eq. 4 already moves the path both "
+                                 "ways, so the dead band would be ignored)")]
+        return []
+
     def _parts(self) -> None:
         """The arm that walks and the pad that feels (shared with the dataset scan)."""
         robot = robot_of(self)

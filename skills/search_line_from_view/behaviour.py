@@ -55,6 +55,12 @@ class SearchLineFromView(Skill):
         "edge": Port("vec3", "the edge as seen (world, m)"),
     }
 
+    @classmethod
+    def params_problems(cls, params: dict) -> list[tuple[str, str]]:
+        lo, hi = params["box_lo"], params["box_hi"]
+        bad = [("xyz"[i], a, b) for i, (a, b) in enumerate(zip(lo, hi)) if not a < b]
+        return [("box_hi", "must be above box_lo on every axis: " + ", ".join(f"{k} {b:g} <= {a:g}" for k, a, b in bad))] if bad else []
+
     def update(self) -> Status:
         frame, line = self.read("frame"), np.asarray(self.read("line"), float)
         if getattr(frame, "depth_m", None) is None:

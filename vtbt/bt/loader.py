@@ -473,9 +473,15 @@ class Loader:
                     self.err(_offset(params.vmark(pname), val, e.offset), f"param '{pname}': {e.message}", path)
             else:
                 node.params[pname] = val
+        missing = False
         for pname, spec in cls.params.items():
             if spec.required and pname not in params:
+                missing = True
                 self.err(v.kmark("skill"), f"skill '{body}' needs param '{pname}' ({spec.describe()}; {spec.doc})", path)
+        if not missing and len(node.params) == len(params):  # each value valid: check them together
+            for pname, problem in cls.params_problems(cls.filled_params(node.params)):
+                mark = params.vmark(pname) if pname in params else v.kmark("skill")
+                self.err(mark, f"param '{pname}' {problem}", path)
         self._parse_ports_use(node, v, path, cls)
 
     def _parse_ports_use(self, node: RawNode, v: LMap, path: str, cls: type[Skill] | None) -> None:

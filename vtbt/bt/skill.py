@@ -123,6 +123,13 @@ class Skill(Leaf):
         values.update(params or {})
         return values
 
+    @classmethod
+    def params_problems(cls, params: dict[str, Any]) -> list[tuple[str, str]]:
+        """(param, problem) for values that are each valid but wrong together; the loader reports
+        them at the param's line, so a tree fails to load instead of failing at its first tick.
+        ``params``: filled (defaults included)."""
+        return []
+
     def __init__(
         self,
         name: str,
