@@ -139,7 +139,8 @@ root:
                                            # (seed 2; the demonstration's read 0.3) made the tracker pull less all the way
                   timeout_s: 300.0
                 inputs: {x_grasp: "{x_grasp}"}
-                outputs: {peak_force_px: "{peak_force_px}", trajectory: "{trajectory}", forces: "{forces}", x_end: "{x_end}"}
+                outputs: {peak_force_px: "{peak_force_px}", trajectory: "{trajectory}", forces: "{forces}", x_end: "{x_end}",
+                          stopped_by: "{stopped_by}"}
               - skill: collar_margin
                 name: margin
                 outputs: {margin_m: "{margin_m}", free_arm_inside: "{free_arm_inside}", collar_at_top: "{collar_at_top}"}

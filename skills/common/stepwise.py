@@ -26,6 +26,11 @@ class StepwiseSkill(Skill):
     def stop_motion(self, reason: str) -> None:
         """Stop whatever this skill moves (timeout, halt)."""
 
+    def watch(self) -> None:
+        """Called on every tick while a motion or a pause runs: a limit that must hold between the
+        steps' own readings (the shear through a 1 cm step can rise by 7 px). Raise ``VtbtError``,
+        having stopped what moves, to fail the skill there."""
+
     def wait(self, st: MotionStatus) -> Iterator[None]:
         self._waiting = st
         yield
@@ -50,9 +55,12 @@ class StepwiseSkill(Skill):
             self.timed_out = True
             self.finished(False)
             return self.fail(f"timed out after {self.p['timeout_s']:g} s")
-        if self._waiting is not None and not self._waiting.done:
-            return Status.RUNNING
-        if self.clock_s() < self._until:
+        if (self._waiting is not None and not self._waiting.done) or self.clock_s() < self._until:
+            try:
+                self.watch()
+            except VtbtError as e:
+                self.finished(False)
+                return self.fail(str(e))
             return Status.RUNNING
         self._waiting = None
         try:

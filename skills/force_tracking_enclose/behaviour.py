@@ -133,6 +133,9 @@ class ForceTrackingEnclose(StepwiseSkill):
         "settle_s": Param("float", 0.15, "wait at each waypoint before reading the pad", range=(0.0, None)),
         **settling_params(),
         "force_limit_px": Param("float", 10.0, "abort above this shear (shear_from's unit)", range=(0.0, None)),
+        "watch_limit": Param("bool", True, "watch force_limit_px at the pad's own rate during every move and pause too, "
+                             "stopping the arm where the next frame, rising as the last did, would pass it (false: "
+                             "only at the waypoints' readings, and one step can overshoot it: 13.5 -> 20.8 px measured)"),
         "shear_from": Param("str", "markers", "the shear tracked and limited: markers, the paper's mean marker "
                             "displacement (px), or sensor, the pad's own shear force estimate (N; the mean "
                             "under-reads once markers reach their limit); the demonstration and the field must "
@@ -210,6 +213,7 @@ class ForceTrackingEnclose(StepwiseSkill):
         self.forces: list[list[float]] = []
         self.peak = 0.0
         self.why = ""  # set where a step fails: what stopped_by reports
+        self._watched: tuple[float, float] | None = None  # the last frame watch() saw: (stamp, shear)
         super().initialise()
 
     # -- motion helpers ------------------------------------------------------------------------
@@ -235,6 +239,28 @@ class ForceTrackingEnclose(StepwiseSkill):
             self._record(x)  # kept: where the limit was reached is what D most needs to know
             unit = shear_unit(self.p["shear_from"])
             raise ForceLimit(f"shear {mag:.2f} {unit} over the limit {self.p['force_limit_px']:g} {unit}: stopped")
+
+    def watch(self) -> None:
+        if not self.p.get("watch_limit"):  # (the dataset scan has no such param: it reads at its grid points only)
+            return
+        frame = self.pad.read()
+        if self._watched is not None and frame.stamp_s == self._watched[0]:
+            return  # no new frame since the last tick
+        F = plane_force(frame, self.p["shear_from"])
+        mag = float(np.linalg.norm(F))
+        rise = mag - self._watched[1] if self._watched is not None else 0.0
+        self._watched = (frame.stamp_s, mag)
+        self.peak = max(self.peak, mag)
+        limit = self.p["force_limit_px"]
+        if mag + max(rise, 0.0) > limit:
+            self.arm.stop("force limit")
+            self.why = "force_limit"
+            self.F = F
+            X = self.arm.state().X_WT
+            self._record(np.array([X[0, 3] - self.origin[0], X[2, 3] - self.origin[2]]))
+            unit = shear_unit(self.p["shear_from"])
+            raise ForceLimit(f"shear {mag:.2f} {unit}, rising {rise:.2f} {unit} a frame, would pass the limit "
+                             f"{limit:g} {unit} by the next frame: stopped between waypoints")
 
     def _record(self, x: np.ndarray) -> None:
         self.visited.append([float(v) for v in self._world(x)[[0, 2]]])

@@ -83,7 +83,8 @@ def run_one(doc: dict, robot: str, seed: int, max_time_s: float = 400.0) -> dict
             "walked_again": bb.get("peak_force_px_2") is not None,
             "forces": bb.get("forces", []), "trajectory": bb.get("trajectory", []),
             "forces_2": bb.get("forces_2", []), "trajectory_2": bb.get("trajectory_2", []),
-            "x_grasp": bb.get("x_grasp"), "verdict": verdict_of(said_text)}
+            "x_grasp": bb.get("x_grasp"), "stopped_by": bb.get("stopped_by"), "slipped": bb.get("pinch_slipped"),
+            "verdict": verdict_of(said_text)}
 
 
 def run_key(tree: dict, setup: str, files: list[str], seed: int) -> str:
@@ -168,6 +169,15 @@ def _table(results: dict, shirts: list[str], runs: int, limit: float) -> str:
                 misses.append(f"  {s} {m}: " + ", ".join(f"{k} {seen.count(k)}" for k in sorted(set(seen))))
     if misses:
         lines += ["failed runs, the collar at the top of the last walk that rose to the tip (collar_at_top):", *misses]
+    ends = []
+    for s in shirts:
+        for m in METHODS:
+            why = [("slipped" if r.get("slipped") else r["stopped_by"]) or "no walk" for r in results[s][m]
+                   if not r["success"] and "stopped_by" in r]  # (runs kept before it was recorded: left out)
+            if why:
+                ends.append(f"  {s} {m}: " + ", ".join(f"{k} {why.count(k)}" for k in sorted(set(why))))
+    if ends:
+        lines += ["failed runs, how the walk ended (end, force_limit, held_back, motion, timeout, slipped):", *ends]
     return "\n".join(lines)
 
 

@@ -52,6 +52,10 @@ class TactileFieldScan(ForceTrackingEnclose):
         "F": Port("list", "shear proxy at each (px)"),
     }
 
+    @classmethod
+    def params_problems(cls, params: dict[str, Any]) -> list[tuple[str, str]]:
+        return []  # none of the walk's tracking params
+
     def setup(self, **kwargs: Any) -> None:
         self._parts()  # no demonstration and no field: the scan is what makes them
 

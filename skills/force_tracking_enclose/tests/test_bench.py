@@ -30,6 +30,13 @@ def test_table_counts_successes_and_averages_margins_per_method():
     assert row[:7] == ["medium", "2/2", "4.0", "cm", "1/3", "1.5", "cm"]
     assert "7.50 px (limit 12)" in text
     assert text.splitlines()[-1] == "  medium fixed: short 2"  # the last walk's, failed runs only
+    # how the failed runs' walks ended, where the run recorded it (a slip of the pinch says so first)
+    results["medium"]["fixed"][0].update(stopped_by="force_limit", slipped=False)
+    results["medium"]["fixed"][2].update(stopped_by="end", slipped=True)
+    results["medium"]["proposed"][1].update(stopped_by="end", slipped=False)  # hung: not listed
+    text = _table(results, ["medium"], 2, 12.0)
+    assert text.splitlines()[-2:] == ["failed runs, how the walk ended (end, force_limit, held_back, motion, timeout, "
+                                      "slipped):", "  medium fixed: force_limit 1, slipped 1"]
 
 
 def test_a_kept_run_is_reused_only_under_the_same_key(tmp_path):

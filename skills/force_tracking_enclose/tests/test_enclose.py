@@ -134,7 +134,7 @@ def test_an_anchored_walk_starts_at_its_grasp_and_then_runs_where_the_demonstrat
         vtbt_harness.run_tree(tree, robot=strip_setup(tmp_path / "s2", 2e5), max_time_s=5)
 
 
-@pytest.mark.parametrize("params, said, stopped_by", [({"force_limit_px": 1.5}, "over the limit", "force_limit"),
+@pytest.mark.parametrize("params, said, stopped_by", [({"force_limit_px": 1.5}, "the limit 1.5", "force_limit"),
                                                      ({"timeout_s": 1.0}, "timed out", "timeout")])
 def test_force_limit_or_timeout_stops_the_arm_and_fails(params, said, stopped_by, tmp_path, vtbt_harness):
     (tmp_path / "path.yaml").write_text(PATH)
@@ -142,6 +142,26 @@ def test_force_limit_or_timeout_stops_the_arm_and_fails(params, said, stopped_by
                                 robot=strip_setup(tmp_path / "s", 2e5), max_time_s=60)
     assert res.status == "FAILURE" and said in res.reason, res.reason
     assert res.outputs["stopped_by"] == stopped_by
+
+
+def test_the_limit_is_watched_between_waypoints(tmp_path, vtbt_harness):
+    """One 8.6 cm step: read only at its end the shear passes a 4 px limit by far; watched at the
+    pad's rate through the move, the arm stops on the way, at the limit."""
+    (tmp_path / "path.yaml").write_text("step_m: 0.09\nwaypoints_m: [[0, 0], [-0.05, -0.07]]\n")
+    peaks = {}
+    for watch in (False, True):
+        res = vtbt_harness.run_tree(grasp_then(enclose("fixed", str(tmp_path / "path.yaml"), force_limit_px=4.0,
+                                                       watch_limit=watch)),
+                                    robot=strip_setup(tmp_path / f"s{watch}", 2e5), max_time_s=60)
+        assert res.status == "FAILURE" and "the limit 4" in res.reason, res.reason
+        assert res.outputs["stopped_by"] == "force_limit"
+        peaks[watch] = res.outputs["peak"]
+        traj = np.array(res.outputs["trajectory"])
+        if watch:  # stopped on the way: its last point short of the waypoint
+            assert "between waypoints" in res.reason
+            assert 0.01 < np.linalg.norm(traj[-1] - np.array(GRASP)[[0, 2]]) < 0.08
+    assert peaks[False] > 6.0, peaks
+    assert peaks[True] <= 4.3, peaks
 
 
 def test_a_walk_the_strip_holds_back_says_so(tmp_path, vtbt_harness):
