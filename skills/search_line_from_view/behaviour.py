@@ -59,7 +59,9 @@ class SearchLineFromView(Skill):
     def params_problems(cls, params: dict) -> list[tuple[str, str]]:
         lo, hi = params["box_lo"], params["box_hi"]
         bad = [("xyz"[i], a, b) for i, (a, b) in enumerate(zip(lo, hi)) if not a < b]
-        return [("box_hi", "must be above box_lo on every axis: " + ", ".join(f"{k} {b:g} <= {a:g}" for k, a, b in bad))] if bad else []
+        if not bad:
+            return []
+        return [("box_hi", "must be above box_lo on every axis: " + ", ".join(f"{k} {b:g} <= {a:g}" for k, a, b in bad))]
 
     def update(self) -> Status:
         frame, line = self.read("frame"), np.asarray(self.read("line"), float)
