@@ -234,14 +234,19 @@ class ForceTrackingEnclose(StepwiseSkill):
         mag = float(np.linalg.norm(self.F))
         self.peak = max(self.peak, mag)
         if mag > self.p["force_limit_px"]:
-            self.arm.stop("force limit")
-            self.why = "force_limit"
-            self._record(x)  # kept: where the limit was reached is what D most needs to know
             unit = shear_unit(self.p["shear_from"])
-            raise ForceLimit(f"shear {mag:.2f} {unit} over the limit {self.p['force_limit_px']:g} {unit}: stopped")
+            self._stop_at_limit(x, f"shear {mag:.2f} {unit} over the limit {self.p['force_limit_px']:g} {unit}: stopped")
+
+    def _stop_at_limit(self, x: np.ndarray, why: str) -> None:
+        """Stop the arm, keep the reading where it stopped (``x``, relative to the grasp: where the
+        limit was reached is what D most needs to know) and fail with ``why``."""
+        self.arm.stop("force limit")
+        self.why = "force_limit"
+        self._record(x)
+        raise ForceLimit(why)
 
     def watch(self) -> None:
-        if not self.p.get("watch_limit"):  # (the dataset scan has no such param: it reads at its grid points only)
+        if not self.p["watch_limit"]:
             return
         frame = self.pad.read()
         if self._watched is not None and frame.stamp_s == self._watched[0]:
@@ -253,14 +258,12 @@ class ForceTrackingEnclose(StepwiseSkill):
         self.peak = max(self.peak, mag)
         limit = self.p["force_limit_px"]
         if mag + max(rise, 0.0) > limit:
-            self.arm.stop("force limit")
-            self.why = "force_limit"
             self.F = F
             X = self.arm.state().X_WT
-            self._record(np.array([X[0, 3] - self.origin[0], X[2, 3] - self.origin[2]]))
             unit = shear_unit(self.p["shear_from"])
-            raise ForceLimit(f"shear {mag:.2f} {unit}, rising {rise:.2f} {unit} a frame, would pass the limit "
-                             f"{limit:g} {unit} by the next frame: stopped between waypoints")
+            self._stop_at_limit(np.array([X[0, 3] - self.origin[0], X[2, 3] - self.origin[2]]),
+                                f"shear {mag:.2f} {unit}, rising {rise:.2f} {unit} a frame, would pass the limit "
+                                f"{limit:g} {unit} by the next frame: stopped between waypoints")
 
     def _record(self, x: np.ndarray) -> None:
         self.visited.append([float(v) for v in self._world(x)[[0, 2]]])

@@ -161,23 +161,21 @@ def _table(results: dict, shirts: list[str], runs: int, limit: float) -> str:
         pk = [r["peak_force_px"] for r in results[s]["proposed"] if r["peak_force_px"] is not None]
         row += f"   {max(pk):.2f} px (limit {limit:g})" if pk else "   -"
         lines.append(row)
-    misses = []
-    for s in shirts:
-        for m in METHODS:
-            seen = [r["collar_at_top"][-1] for r in results[s][m] if not r["success"] and r.get("collar_at_top")]
-            if seen:
-                misses.append(f"  {s} {m}: " + ", ".join(f"{k} {seen.count(k)}" for k in sorted(set(seen))))
-    if misses:
-        lines += ["failed runs, the collar at the top of the last walk that rose to the tip (collar_at_top):", *misses]
-    ends = []
-    for s in shirts:
-        for m in METHODS:
-            why = [("slipped" if r.get("slipped") else r["stopped_by"]) or "no walk" for r in results[s][m]
-                   if not r["success"] and "stopped_by" in r]  # (runs kept before it was recorded: left out)
-            if why:
-                ends.append(f"  {s} {m}: " + ", ".join(f"{k} {why.count(k)}" for k in sorted(set(why))))
-    if ends:
-        lines += ["failed runs, how the walk ended (end, force_limit, held_back, motion, timeout, slipped):", *ends]
+    def tally(title: str, label: Any) -> list[str]:
+        """One line per shirt and method: how often each label (None: not recorded) came up on its failed runs."""
+        rows = []
+        for s in shirts:
+            for m in METHODS:
+                seen = [k for k in (label(r) for r in results[s][m] if not r["success"]) if k is not None]
+                if seen:
+                    rows.append(f"  {s} {m}: " + ", ".join(f"{k} {seen.count(k)}" for k in sorted(set(seen))))
+        return [title, *rows] if rows else []
+
+    lines += tally("failed runs, the collar at the top of the last walk that rose to the tip (collar_at_top):",
+                   lambda r: r["collar_at_top"][-1] if r.get("collar_at_top") else None)
+    lines += tally("failed runs, how the walk ended (end, force_limit, held_back, motion, timeout, slipped):",
+                   lambda r: None if "stopped_by" not in r  # (runs kept before it was recorded: left out)
+                   else ("slipped" if r.get("slipped") else r["stopped_by"]) or "no walk")
     return "\n".join(lines)
 
 

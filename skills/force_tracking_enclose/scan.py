@@ -56,6 +56,9 @@ class TactileFieldScan(ForceTrackingEnclose):
     def params_problems(cls, params: dict[str, Any]) -> list[tuple[str, str]]:
         return []  # none of the walk's tracking params
 
+    def watch(self) -> None:
+        """Nothing between the grid points: the scan reads (and limits) the shear at each point it records."""
+
     def setup(self, **kwargs: Any) -> None:
         self._parts()  # no demonstration and no field: the scan is what makes them
 

@@ -57,11 +57,11 @@ class SearchLineFromView(Skill):
 
     @classmethod
     def params_problems(cls, params: dict) -> list[tuple[str, str]]:
-        lo, hi = params["box_lo"], params["box_hi"]
-        bad = [("xyz"[i], a, b) for i, (a, b) in enumerate(zip(lo, hi)) if not a < b]
-        if not bad:
-            return []
-        return [("box_hi", "must be above box_lo on every axis: " + ", ".join(f"{k} {b:g} <= {a:g}" for k, a, b in bad))]
+        try:
+            Box(tuple(params["box_lo"]), tuple(params["box_hi"]))
+        except ValueError as e:
+            return [("box_hi", f"with box_lo: {e}")]
+        return []
 
     def update(self) -> Status:
         frame, line = self.read("frame"), np.asarray(self.read("line"), float)

@@ -1,4 +1,4 @@
-# expect: 8:49: param 'box_hi' must be above box_lo on every axis: z 0.25 <= 0.62
+# expect: 8:49: param 'box_hi' with box_lo: box: every lower bound must be under its upper one, got lo (0.52, -0.14, 0.62) hi (1.0, 0.1, 0.25)
 tree: params_wrong_together
 blackboard:
   line: [0.58, -0.03, 0.41]
