@@ -133,6 +133,10 @@ class ForceTrackingEnclose(StepwiseSkill):
         "settle_s": Param("float", 0.15, "wait at each waypoint before reading the pad", range=(0.0, None)),
         **settling_params(),
         "force_limit_px": Param("float", 10.0, "abort above this shear (shear_from's unit)", range=(0.0, None)),
+        "shear_limit_n": Param("float", 0.0, "also stop where the pad's own shear force estimate passes this (N), "
+                               "whatever the tracked shear reads: the mean marker displacement under-reads a pull "
+                               "once the markers saturate, so a pull that overloads the pinch or the gel can read "
+                               "under force_limit_px (0: off)", range=(0.0, None)),
         "watch_limit": Param("bool", True, "watch force_limit_px at the pad's own rate during every move and pause too, "
                              "stopping the arm where the next frame, rising as the last did, would pass it (false: "
                              "only at the waypoints' readings, and one step can overshoot it: 13.5 -> 20.8 px measured)"),
@@ -157,6 +161,8 @@ class ForceTrackingEnclose(StepwiseSkill):
         "trajectory": Port("list", "waypoints reached, world (x, z) in the walk's plane"),
         "forces": Port("list", "shear proxy measured at each waypoint (px)"),
         "peak_force_px": Port("float", "largest shear proxy seen"),
+        "peak_shear_n": Port("float", "largest shear force the pad itself estimated (N), at the same readings: "
+                             "where the markers saturate the proxy under-reads it"),
         "x_end": Port("vec3", "the last waypoint reached (world, m): where the shirt is let go"),
         "stopped_by": Port("str", "why the walk ended: end (its last waypoint), force_limit, held_back (the arm did "
                            "not settle at a waypoint: the shirt held it back, or something blocks it), motion (another "
@@ -212,8 +218,9 @@ class ForceTrackingEnclose(StepwiseSkill):
         self.visited: list[list[float]] = []
         self.forces: list[list[float]] = []
         self.peak = 0.0
+        self.peak_n = 0.0
         self.why = ""  # set where a step fails: what stopped_by reports
-        self._watched: tuple[float, float] | None = None  # the last frame watch() saw: (stamp, shear)
+        self._watched: tuple[float, float, float] | None = None  # the last frame watch() saw: (stamp, shear, N)
         super().initialise()
 
     # -- motion helpers ------------------------------------------------------------------------
@@ -230,12 +237,24 @@ class ForceTrackingEnclose(StepwiseSkill):
             self.why = "held_back" if st.info.get("unsettled") else "motion"
             raise
         yield from self.settle(self.p["settle_s"])
-        self.F = plane_force(self.pad.read(), self.p["shear_from"])
-        mag = float(np.linalg.norm(self.F))
-        self.peak = max(self.peak, mag)
-        if mag > self.p["force_limit_px"]:
-            unit = shear_unit(self.p["shear_from"])
-            self._stop_at_limit(x, f"shear {mag:.2f} {unit} over the limit {self.p['force_limit_px']:g} {unit}: stopped")
+        frame = self.pad.read()
+        self.F = plane_force(frame, self.p["shear_from"])
+        for value, limit, unit, what in self._limits(self._note(frame, self.F)):
+            if value > limit:
+                self._stop_at_limit(x, f"{what} {value:.2f} {unit} over the limit {limit:g} {unit}: stopped")
+
+    def _note(self, frame: Any, F: np.ndarray) -> tuple[float, float]:
+        """The reading's tracked shear and the pad's own force estimate (N), kept in the peaks."""
+        mag, mag_n = float(np.linalg.norm(F)), float(np.linalg.norm(frame.shear_force_n))
+        self.peak, self.peak_n = max(self.peak, mag), max(self.peak_n, mag_n)
+        return mag, mag_n
+
+    def _limits(self, values: tuple[float, float], rises: tuple[float, float] = (0.0, 0.0)) -> Iterator[tuple]:
+        """(value, limit, unit, what) per limit watched, each value raised by its rise: the tracked
+        shear's force_limit_px, and shear_limit_n on the pad's estimate where it is set."""
+        yield values[0] + rises[0], self.p["force_limit_px"], shear_unit(self.p["shear_from"]), "shear"
+        if self.p["shear_limit_n"] > 0:
+            yield values[1] + rises[1], self.p["shear_limit_n"], "N", "the pad's shear force estimate"
 
     def _stop_at_limit(self, x: np.ndarray, why: str) -> None:
         """Stop the arm, keep the reading where it stopped (``x``, relative to the grasp: where the
@@ -252,18 +271,16 @@ class ForceTrackingEnclose(StepwiseSkill):
         if self._watched is not None and frame.stamp_s == self._watched[0]:
             return  # no new frame since the last tick
         F = plane_force(frame, self.p["shear_from"])
-        mag = float(np.linalg.norm(F))
-        rise = mag - self._watched[1] if self._watched is not None else 0.0
-        self._watched = (frame.stamp_s, mag)
-        self.peak = max(self.peak, mag)
-        limit = self.p["force_limit_px"]
-        if mag + max(rise, 0.0) > limit:
-            self.F = F
-            X = self.arm.state().X_WT
-            unit = shear_unit(self.p["shear_from"])
-            self._stop_at_limit(np.array([X[0, 3] - self.origin[0], X[2, 3] - self.origin[2]]),
-                                f"shear {mag:.2f} {unit}, rising {rise:.2f} {unit} a frame, would pass the limit "
-                                f"{limit:g} {unit} by the next frame: stopped between waypoints")
+        values = self._note(frame, F)
+        rises = (0.0, 0.0) if self._watched is None else tuple(max(v - w, 0.0) for v, w in zip(values, self._watched[1:]))
+        self._watched = (frame.stamp_s, *values)
+        for (value, limit, unit, what), now, rise in zip(self._limits(values, rises), values, rises):
+            if value > limit:
+                self.F = F
+                X = self.arm.state().X_WT
+                self._stop_at_limit(np.array([X[0, 3] - self.origin[0], X[2, 3] - self.origin[2]]),
+                                    f"{what} {now:.2f} {unit}, rising {rise:.2f} {unit} a frame, would pass the limit "
+                                    f"{limit:g} {unit} by the next frame: stopped between waypoints")
 
     def _record(self, x: np.ndarray) -> None:
         self.visited.append([float(v) for v in self._world(x)[[0, 2]]])
@@ -360,4 +377,5 @@ class ForceTrackingEnclose(StepwiseSkill):
         self.write("trajectory", self.visited)
         self.write("forces", self.forces)
         self.write("peak_force_px", self.peak)
+        self.write("peak_shear_n", self.peak_n)
         self.write("stopped_by", "end" if ok else self.why or ("timeout" if self.timed_out else "halted"))

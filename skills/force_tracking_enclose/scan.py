@@ -41,6 +41,7 @@ class TactileFieldScan(ForceTrackingEnclose):
         "stop_px": Param("float", 10.0, "a row ends where the shear passes this (the sensor's limit)",
                          range=(0.0, None)),
         "force_limit_px": Param("float", 14.0, "abort above this (the pad's saturation)", range=(0.0, None)),
+        "shear_limit_n": ForceTrackingEnclose.params["shear_limit_n"],
         "shear_from": ForceTrackingEnclose.params["shear_from"],
         "speed_m_s": Param("float", 0.05, "speed between grid points", range=(0.001, 0.5)),
         "settle_s": Param("float", 0.1, "wait at each point before reading the pad", range=(0.0, None)),

@@ -235,13 +235,22 @@ def failures(events: list[dict[str, Any]]) -> list[str]:
 
 def rest_with(st: Station, over: dict[str, dict[str, Any]]) -> list[dict[str, Any]]:
     """The tree's steps after the grasp, the named skill nodes' params changed (checked by load_variants)."""
-    from skills.force_tracking_enclose.collect import skill_node
+    from skills.force_tracking_enclose.collect import skill_node, walk_nodes
 
     rest = copy.deepcopy(st.rest)
     for node_name, params in over.items():
         node = skill_node(rest, node_name)
         node["params"] = {**node.get("params", {}), **params}
+    for walk in walk_nodes(rest):
+        with_peak_n(walk)
     return rest
+
+
+def with_peak_n(walk: dict[str, Any]) -> dict[str, Any]:
+    """The walk node, its pad's own peak shear force estimate (N) wired out too (the shipped tree
+    does not wire it): the mean marker shear the walk tracks and limits under-reads the pull."""
+    walk["outputs"] = {**walk.get("outputs", {}), "peak_shear_n": "{peak_shear_n}"}
+    return walk
 
 
 def walk_variant(st: Station, seed: int, name: str, over: dict[str, Any], out: Path, trace: bool,
@@ -254,7 +263,7 @@ def walk_variant(st: Station, seed: int, name: str, over: dict[str, Any], out: P
     if rest:
         status, failed = st.tick(st.tree(rest_with(st, over)), 900.0)
     else:
-        walk = copy.deepcopy(walk_node(st.doc))
+        walk = with_peak_n(copy.deepcopy(walk_node(st.doc)))
         walk["params"].update(over)
         margin = {"skill": "collar_margin", "name": "margin",
                   "outputs": {"margin_m": "{margin_m}", "free_arm_inside": "{free_arm_inside}",
@@ -269,7 +278,7 @@ def walk_variant(st: Station, seed: int, name: str, over: dict[str, Any], out: P
     get = lambda k: None if _STORAGE.get(k) is None else float(_STORAGE[k])  # noqa: E731
     return {"seed": seed, "variant": name, "status": status, "failed": failed, "left_arm_enclosed": bool(hung),
             "margin_m": get("/margin_m"), "free_arm_inside": get("/free_arm_inside"),
-            "peak_force_px": get("/peak_force_px"),
+            "peak_force_px": get("/peak_force_px"), "peak_shear_n": get("/peak_shear_n"),
             "walked_again": _STORAGE.get("/trajectory_2") is not None, "let_go": st.let_go,
             "collar_at_top": [_STORAGE[k] for k in ("/collar_at_top", "/collar_at_top_2")
                               if _STORAGE.get(k) is not None],
@@ -376,7 +385,7 @@ def slipped(let_go: dict[str, Any] | None) -> str:
 def table(results: list[dict[str, Any]], header: bool = True) -> str:
     rows = []
     if header:
-        rows.append(f"{'seed':>4}  {'variant':<16} {'hung':<5} {'margin':>8} {'inside':>7} {'peak px':>8}  failed")
+        rows.append(f"{'seed':>4}  {'variant':<16} {'hung':<5} {'margin':>8} {'inside':>7} {'peak px':>8} {'peak N':>7}  failed")
     for r in results:
         if r["variant"] == "(grasp)":
             rows.append(f"{r['seed']:>4}  grasp {r['status']} at {r.get('x_grasp')}{held_text(r.get('held', {}))}")
@@ -384,7 +393,7 @@ def table(results: list[dict[str, Any]], header: bool = True) -> str:
         fmt = lambda v, f, scale=1.0: "-" if v is None else format(scale * v, f)  # noqa: E731
         rows.append(f"{r['seed']:>4}  {r['variant']:<16} {'yes' if r['status'] == 'SUCCESS' else 'no':<5} "
                     f"{fmt(r.get('margin_m'), '+.1f', 100.0):>6}cm {fmt(r.get('free_arm_inside'), '.2f'):>7} "
-                    f"{fmt(r.get('peak_force_px'), '.1f'):>8}  "
+                    f"{fmt(r.get('peak_force_px'), '.1f'):>8} {fmt(r.get('peak_shear_n'), '.1f'):>7}  "
                     f"{'(walked again) ' if r.get('walked_again') else ''}{slipped(r.get('let_go'))}"
                     f"{'(at the top: ' + ', '.join(r['collar_at_top']) + ') ' if r.get('collar_at_top') else ''}"
                     f"{', '.join(r.get('failed', []))}")

@@ -73,7 +73,7 @@ def enclose(method: str, demo: str, **params) -> dict:
     return {"skill": "force_tracking_enclose", "params": {"method": method, "demo": demo, **params},
             "inputs": {"x_grasp": "{grasp}"},
             "outputs": {"trajectory": "{trajectory}", "forces": "{forces}", "peak_force_px": "{peak}",
-                        "stopped_by": "{stopped_by}"}}
+                        "peak_shear_n": "{peak_n}", "stopped_by": "{stopped_by}"}}
 
 
 def test_fixed_walks_the_demonstration_and_feels_the_stretch(tmp_path, vtbt_harness):
@@ -162,6 +162,25 @@ def test_the_limit_is_watched_between_waypoints(tmp_path, vtbt_harness):
             assert 0.01 < np.linalg.norm(traj[-1] - np.array(GRASP)[[0, 2]]) < 0.08
     assert peaks[False] > 6.0, peaks
     assert peaks[True] <= 4.3, peaks
+
+
+def test_the_pads_own_force_estimate_is_limited_too(tmp_path, vtbt_harness):
+    """The same 8.6 cm step with the marker limit out of reach: unlimited it pulls the strip to ~11 N;
+    with shear_limit_n 3 the arm stops on the way, where the pad's own force estimate reaches 3 N."""
+    (tmp_path / "path.yaml").write_text("step_m: 0.09\nwaypoints_m: [[0, 0], [-0.05, -0.07]]\n")
+    runs = {}
+    for limit_n in (0.0, 3.0):
+        runs[limit_n] = vtbt_harness.run_tree(grasp_then(enclose("fixed", str(tmp_path / "path.yaml"),
+                                                                 force_limit_px=100.0, shear_limit_n=limit_n)),
+                                              robot=strip_setup(tmp_path / f"s{limit_n}", 2e5), max_time_s=60)
+    free, limited = runs[0.0], runs[3.0]
+    assert free.status == "SUCCESS" and free.outputs["peak_n"] > 6.0, (free.reason, free.outputs["peak_n"])
+    assert limited.status == "FAILURE" and "the pad's shear force estimate" in limited.reason, limited.reason
+    assert "the limit 3 N" in limited.reason and "between waypoints" in limited.reason
+    assert limited.outputs["stopped_by"] == "force_limit"
+    assert limited.outputs["peak_n"] <= 3.3 and limited.outputs["peak"] < 100.0
+    traj = np.array(limited.outputs["trajectory"])
+    assert 0.005 < np.linalg.norm(traj[-1] - np.array(GRASP)[[0, 2]]) < 0.06  # short of the waypoint (8.6 cm)
 
 
 def test_a_walk_the_strip_holds_back_says_so(tmp_path, vtbt_harness):
