@@ -23,6 +23,30 @@ def test_shipped_scene_is_what_the_generator_writes(name):
     assert (STATION / f"start_{name}.npz").is_file()
 
 
+@pytest.mark.parametrize("name", list(SHIRTS))
+def test_each_start_state_is_at_rest(name):
+    """Restored as it was made (without an episode's nudge), one more second moves 95 % of the cloth's
+    vertices less than 5 mm: the task must not search a shirt that is still falling open (before the
+    start states waited for rest, soft small's moved up to 8 cm in that second, stiff large's 2 cm)."""
+    import mujoco
+
+    from vtbt.backends.mujoco.backend import MujocoBackend
+
+    b = MujocoBackend(robot=str(STATION / ("setup.yaml" if name == "medium" else f"{name}.yaml")))
+    b.episode_module = None
+    b.start(0)
+    m, d = b.model, b.data
+    state = np.load(STATION / f"start_{name}.npz")
+    d.qpos[:], d.qvel[:] = state["qpos"], state["qvel"]
+    mujoco.mj_forward(m, d)
+    f = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_FLEX, "shirt")
+    verts = slice(m.flex_vertadr[f], m.flex_vertadr[f] + m.flex_vertnum[f])
+    before = d.flexvert_xpos[verts].copy()
+    b.advance(1.0)
+    moved = np.quantile(np.linalg.norm(d.flexvert_xpos[verts] - before, axis=1), 0.95)
+    assert moved < 0.005, f"{name}: 5 % of the vertices moved {100 * moved:.1f} cm or more in 1 s"
+
+
 def boundary_edges(tris: np.ndarray) -> set[tuple[int, int]]:
     count = Counter(tuple(sorted(e)) for t in tris for e in ((t[0], t[1]), (t[1], t[2]), (t[2], t[0])))
     return {e for e, n in count.items() if n == 1}

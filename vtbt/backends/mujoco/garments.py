@@ -281,8 +281,8 @@ def settle_start_state(setup_path: str, shirt: TShirt, drag: float = 0.01, settl
     boards that keep it flat; a hand takes the left shoulder (seam next to the neck), lifts it off
     the left arm over the tip (up, left past the tip with the collar stretched, down, back under
     the arm) and lets go; the boards go and the shirt comes to rest hanging from the right arm,
-    under air-like drag on its vertices (flex vertices feel no fluid forces). Returns the arrays
-    ``episode.py`` restores."""
+    under air-like drag on its vertices (flex vertices feel no fluid forces), then without it until
+    at rest (``_at_rest``). Returns the arrays ``episode.py`` restores."""
     from .backend import MujocoBackend
 
     b = MujocoBackend(robot=setup_path)
@@ -305,7 +305,32 @@ def settle_start_state(setup_path: str, shirt: TShirt, drag: float = 0.01, settl
     b.advance(settle_s)
     m.dof_damping[dofs] = damping
     b.advance(0.1)
-    return {"qpos": d.qpos.copy(), "qvel": d.qvel.copy(), "time": np.array(d.time)}
+    return _at_rest(b, shirt.name)
+
+
+REST_M = 0.003  # at rest: one more second moves 95 % of the cloth's vertices less than this (a stiff
+REST_SHARE = 0.95  # shirt's loose corner can go on flapping 1-2 cm a second in its contacts)
+MAX_REST_S = 30  # seconds of waiting for it before giving up
+
+
+def _at_rest(backend, name: str) -> dict:
+    """The state from which one more second moves REST_SHARE of the cloth's vertices less than
+    REST_M, waited for a second at a time. Why: drag slows a soft shirt's collapse as much as its
+    swing, so without this the soft shirts went on falling open after the start (soft small's
+    vertices up to 8 cm in its first second) while the task searched them; the medium was
+    already at rest (2 mm), and its start state is as before."""
+    m, d = backend.model, backend.data
+    f = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_FLEX, "shirt")
+    verts = slice(m.flex_vertadr[f], m.flex_vertadr[f] + m.flex_vertnum[f])
+    for _ in range(MAX_REST_S):
+        state = {"qpos": d.qpos.copy(), "qvel": d.qvel.copy(), "time": np.array(d.time)}
+        before = d.flexvert_xpos[verts].copy()
+        backend.advance(1.0)
+        moved = float(np.quantile(np.linalg.norm(d.flexvert_xpos[verts] - before, axis=1), REST_SHARE))
+        if moved < REST_M:
+            return state
+    raise RuntimeError(f"shirt '{name}' did not come to rest in {MAX_REST_S} s: the last second moved "
+                       f"{100 * (1 - REST_SHARE):.0f} % of its vertices {100 * moved:.1f} cm or more")
 
 
 def _write_atomic(path: Path, data: bytes) -> None:
