@@ -87,10 +87,12 @@ def run_one(doc: dict, robot: str, seed: int, max_time_s: float = 400.0) -> dict
             "verdict": verdict_of(said_text)}
 
 
-def run_key(tree: dict, setup: str, files: list[str], seed: int) -> str:
+def run_key(tree: dict, setup: str, files: list[str], seed: int, skip: list[str] = ()) -> str:
     """Digest of the inputs one run's outcome depends on: the tree, every file of the station's
-    folder (setups, scenes, episode, start states) and of each robot it mounts, ``files`` and the
-    seed. Code is not in it: after changing a skill or the backend, delete the kept runs."""
+    folder (setups, scenes, episode, start states) but those whose names hold one of ``skip`` (the
+    other shirts': regenerating one shirt's start state leaves the others' kept runs), of each robot
+    it mounts, ``files`` and the seed. Code is not in it: after changing a skill or the backend,
+    delete the kept runs."""
     import yaml
 
     h = hashlib.sha256(yaml.safe_dump(tree, sort_keys=True).encode())
@@ -98,11 +100,18 @@ def run_key(tree: dict, setup: str, files: list[str], seed: int) -> str:
     robots = [setup_path.parent / r["robot"] for r in yaml.safe_load(setup_path.read_text()).get("robots", [])]
     for folder in [setup_path.parent, *robots]:
         for f in sorted(p for p in folder.resolve().rglob("*") if p.is_file()):
+            if folder == setup_path.parent and any(name in f.name for name in skip):
+                continue
             h.update(f.read_bytes())
     for f in files:
         h.update(resolve(f).read_bytes())
     h.update(str(seed).encode())
     return h.hexdigest()[:16]
+
+
+def other_shirts(shirt: str) -> list[str]:
+    """What names the other shirts' files in the station (``run_key``'s ``skip``)."""
+    return [s for s in SHIRTS if s != shirt]
 
 
 def cached_run(folder: Path, name: str, key: str, run: Any) -> dict[str, Any]:
@@ -242,7 +251,8 @@ def bench_hanging(argv: list[str]) -> int:
 
     def job(s: str, m: str, k: int, tree: dict) -> dict[str, Any]:
         setup = _setup(s)
-        return cached_run(kept, f"{s}_{m}_{k}", run_key(tree, setup, [demo, field], k), lambda: run_one(tree, setup, k))
+        key = run_key(tree, setup, [demo, field], k, skip=other_shirts(s))
+        return cached_run(kept, f"{s}_{m}_{k}", key, lambda: run_one(tree, setup, k))
 
     with ThreadPoolExecutor(max_workers=max(1, ns.jobs)) as pool, tqdm(total=len(jobs), desc="hanging runs") as bar:
         futures = {pool.submit(job, s, m, k, tree): (s, m, k, dz) for s, m, k, dz, tree in jobs}

@@ -76,3 +76,31 @@ def test_a_runs_verdict_is_what_vtbt_said_of_the_outcome():
     v = verdict_of(said)
     assert v.startswith("FAILURE: 'hang_tshirt'") and v.endswith("left 0%, right 100%")
     assert "log:" not in v and "warning" not in v
+
+
+def test_a_kept_run_is_keyed_to_its_own_shirt_and_not_the_others(tmp_path):
+    """Regenerating one shirt's start state reruns that shirt's kept runs only."""
+    import shutil
+    from pathlib import Path
+
+    from skills.force_tracking_enclose.bench import other_shirts, run_key
+
+    robots = Path(__file__).resolve().parents[3] / "robots"
+    station = tmp_path / "robots" / "tshirt_hanging"
+    shutil.copytree(robots / "tshirt_hanging", station)
+    (tmp_path / "robots" / "kinova_gen3_2f140").symlink_to(robots / "kinova_gen3_2f140")
+    doc = task_tree()
+
+    def keys() -> dict[str, str]:
+        return {"medium": run_key(doc, str(station / "setup.yaml"), [], 0, skip=other_shirts("medium")),
+                "soft_small": run_key(doc, str(station / "soft_small.yaml"), [], 0, skip=other_shirts("soft_small")),
+                "everything": run_key(doc, str(station / "setup.yaml"), [], 0)}
+
+    before = keys()
+    with open(station / "start_soft_small.npz", "ab") as f:
+        f.write(b"\0")
+    after = keys()
+    assert after["medium"] == before["medium"]
+    assert after["soft_small"] != before["soft_small"] and after["everything"] != before["everything"]
+    (station / "episode.py").write_text((station / "episode.py").read_text() + "\n")  # shared by all: all rerun
+    assert keys()["medium"] != after["medium"]
