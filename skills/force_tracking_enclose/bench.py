@@ -15,9 +15,9 @@ tracking update (Eq. 3 + Eq. 4) is timed in this process on the shipped field an
 
 Writes ``results.json`` (every run), ``table1.txt`` and ``fig10_<shirt>.png`` under ``--out``.
 Each finished run is also kept in ``--out/runs/`` under a key of its inputs (the tree with its
-search height, the station's and robot's files, the demonstration, the field, the seed), so
-an interrupted benchmark - a full one is hours of simulation - resumes where it stopped and a
-changed input reruns only what it touches.
+search height, the station's files but the other shirts', the robot's, the demonstration, the
+field, the seed), so an interrupted benchmark - a full one is hours of simulation - resumes where
+it stopped and a changed input reruns only what it touches.
 """
 
 from __future__ import annotations
