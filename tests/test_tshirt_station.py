@@ -31,19 +31,15 @@ def test_each_start_state_is_at_rest(name):
     import mujoco
 
     from vtbt.backends.mujoco.backend import MujocoBackend
+    from vtbt.backends.mujoco.garments import cloth_moved
 
     b = MujocoBackend(robot=str(STATION / ("setup.yaml" if name == "medium" else f"{name}.yaml")))
     b.episode_module = None
     b.start(0)
-    m, d = b.model, b.data
     state = np.load(STATION / f"start_{name}.npz")
-    d.qpos[:], d.qvel[:] = state["qpos"], state["qvel"]
-    mujoco.mj_forward(m, d)
-    f = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_FLEX, "shirt")
-    verts = slice(m.flex_vertadr[f], m.flex_vertadr[f] + m.flex_vertnum[f])
-    before = d.flexvert_xpos[verts].copy()
-    b.advance(1.0)
-    moved = np.quantile(np.linalg.norm(d.flexvert_xpos[verts] - before, axis=1), 0.95)
+    b.data.qpos[:], b.data.qvel[:] = state["qpos"], state["qvel"]
+    mujoco.mj_forward(b.model, b.data)
+    moved = cloth_moved(b, 1.0, share=0.95)
     assert moved < 0.005, f"{name}: 5 % of the vertices moved {100 * moved:.1f} cm or more in 1 s"
 
 

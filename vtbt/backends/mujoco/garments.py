@@ -313,20 +313,27 @@ REST_SHARE = 0.95  # shirt's loose corner can go on flapping 1-2 cm a second in 
 MAX_REST_S = 30  # seconds of waiting for it before giving up
 
 
+def cloth_moved(backend, seconds: float = 1.0, share: float = REST_SHARE, flex: str = "shirt") -> float:
+    """How far ``share`` of the cloth's vertices move over ``seconds`` more of simulation (m): the
+    rest test of a start state, as made and as shipped."""
+    m, d = backend.model, backend.data
+    f = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_FLEX, flex)
+    verts = slice(m.flex_vertadr[f], m.flex_vertadr[f] + m.flex_vertnum[f])
+    before = d.flexvert_xpos[verts].copy()
+    backend.advance(seconds)
+    return float(np.quantile(np.linalg.norm(d.flexvert_xpos[verts] - before, axis=1), share))
+
+
 def _at_rest(backend, name: str) -> dict:
     """The state from which one more second moves REST_SHARE of the cloth's vertices less than
     REST_M, waited for a second at a time. Why: drag slows a soft shirt's collapse as much as its
     swing, so without this the soft shirts went on falling open after the start (soft small's
     vertices up to 8 cm in its first second) while the task searched them; the medium was
     already at rest (2 mm), and its start state is as before."""
-    m, d = backend.model, backend.data
-    f = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_FLEX, "shirt")
-    verts = slice(m.flex_vertadr[f], m.flex_vertadr[f] + m.flex_vertnum[f])
+    d = backend.data
     for _ in range(MAX_REST_S):
         state = {"qpos": d.qpos.copy(), "qvel": d.qvel.copy(), "time": np.array(d.time)}
-        before = d.flexvert_xpos[verts].copy()
-        backend.advance(1.0)
-        moved = float(np.quantile(np.linalg.norm(d.flexvert_xpos[verts] - before, axis=1), REST_SHARE))
+        moved = cloth_moved(backend)
         if moved < REST_M:
             return state
     raise RuntimeError(f"shirt '{name}' did not come to rest in {MAX_REST_S} s: the last second moved "
