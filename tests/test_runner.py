@@ -80,6 +80,17 @@ def test_reading_an_unset_input_is_a_reported_error(tmp_path):
         raise AssertionError("missing tree input not reported")
 
 
+def test_a_value_set_before_the_first_tick_overrides_the_trees_own(tmp_path):
+    """``vtbt run --set`` (and a bench's blackboard) wins over the tree's ``blackboard:`` value: a
+    search line moved from the command line must be the line searched (the tree's value had won)."""
+    path = _tree(tmp_path, "tree: t\nblackboard: {x: 1}\nroot:\n  skill: increment\n"
+                           "  inputs: {value: \"{x}\"}\n  outputs: {result: \"{y}\"}\n")
+    tree = load_tree(path)
+    assert run(tree, make_backend("mock")).blackboard["/y"] == 2
+    res = run(tree, make_backend("mock"), blackboard={"x": 5})
+    assert res.status == "SUCCESS" and res.blackboard["/y"] == 6
+
+
 def test_time_limit_halts_with_status_3(tmp_path):
     path = _tree(tmp_path, "tree: t\nroot: {skill: scripted, name: forever, params: {script: R}}\n")
     res = run(load_tree(path), make_backend("mock"), rate_hz=20, max_time_s=1.0)

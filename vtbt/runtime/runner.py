@@ -140,7 +140,7 @@ def run(
     try:
         backend.start(seed)
         ctx = RunContext(clock=backend.clock, robot=backend.robot, log=monitor.write)
-        root = tree.build(ctx)
+        root = tree.build(ctx, seed_blackboard=False)  # seeded above: build must not undo the caller's values
         bt = py_trees.trees.BehaviourTree(root)
         if log_events:
             attach(root, monitor)
