@@ -123,6 +123,9 @@ root:
                   plane_y: 0.015             # 1.5 cm behind the hanger plane: the collar's back layer must pass behind the free tip
                                              # (measured on seeds 0-3: the fixed path hangs 2 here; the tracker 1, here as at y = 0)
                   waypoint_tolerance_m: 0.02 # a held shirt drags the arm 1-2 cm off a waypoint (the default 3 mm aborts such walks)
+                  palm_m: [0.05, 0.15]       # the 2F-140's palm behind the fingers, kept off the free arm: where the path relative
+                  palm_clearance_m: 0.045    # to the grasp brings it within 4.5 cm (3.5 cm thick either side, the wire 0.7), the
+                                             # walk goes under the arm (the medium's held-back and faulted bench walks pressed on it)
                   force_limit_px: 14.0       # protects the gel; it does not catch a slip of the pinch (2 x 0.8 x 20 N = 32 N):
                                              # measured at a 10 N grip, the mean read 3-7 px at 13-16 N (markers saturate where the shirt covers little of the gel)
                   # Algorithm 2 as the station needs it (the paper's defaults in vtbt skills force_tracking_enclose):
@@ -138,7 +141,7 @@ root:
                   rebase: true             # compare shear relative to the grasp's: a pinch that already reads 4.6 px
                                            # (seed 2; the demonstration's read 0.3) made the tracker pull less all the way
                   timeout_s: 300.0
-                inputs: {x_grasp: "{x_grasp}"}
+                inputs: {x_grasp: "{x_grasp}", hanger_centre: "{hanger_centre}", free_tip: "{free_tip}"}
                 outputs: {peak_force_px: "{peak_force_px}", trajectory: "{trajectory}", forces: "{forces}", x_end: "{x_end}",
                           stopped_by: "{stopped_by}"}
               - skill: collar_margin

@@ -31,7 +31,7 @@ from vtbt.bt.registry import register_skill
 from vtbt.errors import VtbtError
 from vtbt.robot.interfaces import Arm, TactileSensor
 
-from .clearance import clear_of_segment
+from .clearance import clear_of_arm, clear_of_segment
 from .demo import SHEAR_SOURCES, anchored, demo_grasp, read_demo, shear_source, shear_unit
 from .model import ForceTracker
 
@@ -147,6 +147,11 @@ class ForceTrackingEnclose(StepwiseSkill):
         "clearance_m": Param("float", 0.0, "keep every waypoint this far from the hanger's free arm (hanger_centre to "
                              "free_tip) in the walk's plane, pushing it out round the arm where the path relative to "
                              "the grasp comes nearer (0: walk the path wherever it runs)", range=(0.0, 0.2)),
+        "palm_m": Param("vec2", [0.0, 0.0], "the gripper's palm behind the tool point, from and to (m along the tool's "
+                        "axis; the 2F-140's 0.05 to 0.15), kept palm_clearance_m from the free arm too: the tool point goes "
+                        "under the arm, or over it, until it is ([0, 0]: none; needs hanger_centre and free_tip)"),
+        "palm_clearance_m": Param("float", 0.05, "how far palm_m keeps the palm's axis from the free arm's (the 2F-140's "
+                                  "palm is 3.5 cm thick either side, the hanger's wire 0.7)", range=(0.0, 0.2)),
         "explore_m": Param("float", 0.01, "gradient: exploration step", range=(1e-4, 0.1)),
         "damping_px_per_m": Param("float", 50.0, "gradient: damping of the least-squares step", range=(0.0, None)),
         "timeout_s": Param("float", 120.0, "FAILURE if the motion takes longer", range=(0.0, None)),
@@ -171,6 +176,8 @@ class ForceTrackingEnclose(StepwiseSkill):
 
     @classmethod
     def params_problems(cls, params: dict[str, Any]) -> list[tuple[str, str]]:
+        if not 0 <= params["palm_m"][0] <= params["palm_m"][1]:
+            return [("palm_m", f"{list(params['palm_m'])}: from and to behind the tool point, from <= to")]
         if params["below_px"] >= 0 and params["above_px"] < 0:
             return [("below_px", "needs above_px >= 0 (with above_px -1 the paper's Eq. 4 already moves the path both "
                                  "ways, so the dead band would be ignored)")]
@@ -195,9 +202,10 @@ class ForceTrackingEnclose(StepwiseSkill):
         if self.anchor.any() and self.demo_grasp is None:
             raise VtbtError(f"node '{self.name}' (force_tracking_enclose): anchor needs the demonstration's grasp, "
                             f"which {self.p['demo']} does not record (x_grasp)")
-        if self.p["clearance_m"] > 0 and not all(self.wired(k) for k in ("hanger_centre", "free_tip")):
-            raise VtbtError(f"node '{self.name}' (force_tracking_enclose): clearance_m {self.p['clearance_m']:g} needs "
-                            f"inputs hanger_centre and free_tip (the free arm it keeps clear of)")
+        for key in ("clearance_m", "palm_m"):
+            if np.any(self.p[key]) and not all(self.wired(k) for k in ("hanger_centre", "free_tip")):
+                raise VtbtError(f"node '{self.name}' (force_tracking_enclose): {key} {self.p[key]} needs inputs "
+                                f"hanger_centre and free_tip (the free arm it keeps clear of)")
         self.field = None
         if self.p["method"] == "tracking":
             if not self.p["field"]:
@@ -290,12 +298,18 @@ class ForceTrackingEnclose(StepwiseSkill):
         """``x`` (relative to the grasp) pushed clear of the free arm (clearance_m; as it is if 0)."""
         if self.keep_out is None:
             return x
-        return clear_of_segment(x, *self.keep_out, self.p["clearance_m"])
+        x = clear_of_segment(x, *self.keep_out, self.p["clearance_m"])
+        if any(self.p["palm_m"]):
+            x, self.arm_side = clear_of_arm(x, *self.keep_out, self.p["palm_clearance_m"], *self.palm, self.arm_side)
+        return x
 
     def _keep_out(self) -> tuple[np.ndarray, np.ndarray] | None:
         """The free arm in the walk's plane, relative to the grasp: (centre, tip), or None without clearance_m."""
-        if self.p["clearance_m"] <= 0:
+        if self.p["clearance_m"] <= 0 and not any(self.p["palm_m"]):
             return None
+        axis = pose(np.zeros(3), self.p["rpy_deg"])[:3, 2][[0, 2]]  # the tool's axis: the palm lies behind it
+        self.palm = [-d * axis for d in self.p["palm_m"]]
+        self.arm_side = 0  # the side of the arm the last waypoint was moved to (clear_of_arm)
         ends = [self.read(k) for k in ("hanger_centre", "free_tip")]
         return tuple(np.asarray(e, float)[[0, 2]] - self.origin[[0, 2]] for e in ends)
 

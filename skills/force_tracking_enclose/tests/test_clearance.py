@@ -3,10 +3,12 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from skills.force_tracking_enclose.clearance import clear_of_segment
 
 CENTRE, TIP = np.array([0.17, 0.05]), np.array([0.0, 0.0])  # an arm sloping down to its tip at the origin
+ZERO = np.zeros(2)
 
 
 def distance_to_arm(x: np.ndarray) -> float:
@@ -36,3 +38,52 @@ def test_a_point_on_the_arm_goes_out_below_it_and_no_clearance_changes_nothing()
     out = clear_of_segment(on, CENTRE, TIP, 0.03)
     assert abs(distance_to_arm(out) - 0.03) < 1e-9 and out[1] < on[1]
     assert np.array_equal(clear_of_segment(on, CENTRE, TIP, 0.0), on)
+
+
+def test_the_gripper_behind_the_tool_point_is_kept_clear_too():
+    """A gripper reaching 15 cm back along the tool's axis (-x here; here all of it, tool point to
+    palm, is kept clear): a tool point right of the tip and under the arm's height at the tip puts the
+    gripper into the arm (soft small, seed 0: its palm 33 N on the free arm), though the tool point
+    itself is 1.5 cm clear of it."""
+    from skills.force_tracking_enclose.clearance import clear_of_arm, segments_distance
+
+    back = np.array([-0.15, 0.0])
+    x = np.array([0.02, -0.01])  # 2 cm right of the tip, 1 cm under it
+    assert distance_to_arm(x) > 0.01 and segments_distance(x, x + back, CENTRE, TIP) < 0.011
+    out, side = clear_of_arm(x, CENTRE, TIP, 0.04, ZERO, back)
+    assert out[0] == x[0] and out[1] < x[1] and side == -1  # straight down, under the arm
+    assert 0.04 <= segments_distance(out, out + back, CENTRE, TIP) < 0.04 + 0.0011  # no further than it must
+    tool_only = clear_of_segment(x, CENTRE, TIP, 0.04)  # the tool point alone goes only out to the tube round the arm,
+    assert segments_distance(tool_only, tool_only + back, CENTRE, TIP) < 0.04  # its palm still inside it
+    over = np.array([0.10, 0.06])  # carried back over the arm: goes up, not down through it
+    lifted, side = clear_of_arm(over, CENTRE, TIP, 0.04, ZERO, back)
+    assert side == 1 and lifted[1] > over[1] and segments_distance(lifted, lifted + back, CENTRE, TIP) >= 0.04
+    left = np.array([-0.06, 0.0])  # left of the tip, the gripper further left: clear, as it is
+    kept, side = clear_of_arm(left, CENTRE, TIP, 0.04, ZERO, back)
+    assert np.array_equal(kept, left) and side == 0
+    assert np.array_equal(clear_of_arm(x, CENTRE, TIP, 0.0, ZERO, back)[0], x)  # no clearance: as walked
+    # a path rising leftwards under the tip stays under it round the tip: no step jumps over the arm
+    path = np.stack([np.linspace(0.05, -0.08, 131), np.linspace(-0.01, 0.01, 131)], axis=1)
+    side, walked, sides = 0, [], set()
+    for p in path:
+        q, side = clear_of_arm(p, CENTRE, TIP, 0.04, ZERO, back, side)
+        walked.append(q)
+        sides.add(side)
+    walked = np.array(walked)
+    assert sides == {-1, 0} and (walked[:, 1] <= path[:, 1]).all()  # moved down only, never over the arm
+    # (the path steps 1 mm; up the tip's left side the moved path climbs, but never jumps the arm's 4 cm)
+    assert np.linalg.norm(np.diff(walked, axis=0), axis=1).max() < 0.02
+    assert min(segments_distance(q, q + back, CENTRE, TIP) for q in walked) >= 0.04 - 1e-9
+    # crossing segments are 0 apart
+    assert segments_distance(np.array([-1.0, 0.0]), np.array([1.0, 0.0]), np.array([0.0, -1.0]), np.array([0.0, 1.0])) == 0
+
+
+def test_a_palm_given_back_to_front_is_refused_at_its_line(tmp_path):
+    from vtbt.bt.loader import load_tree
+    from vtbt.errors import TreeLoadError
+
+    tree = tmp_path / "t.yaml"
+    tree.write_text("tree: t\nroot:\n  skill: force_tracking_enclose\n  params:\n    demo: d.npz\n"
+                    "    palm_m: [0.15, 0.05]\n  inputs: {x_grasp: \"{g}\", hanger_centre: \"{c}\", free_tip: \"{t}\"}\n")
+    with pytest.raises(TreeLoadError, match=r"t.yaml:6.*param 'palm_m' \[0.15, 0.05\]: from and to"):
+        load_tree(str(tree))

@@ -422,6 +422,24 @@ def test_a_walk_keeps_its_clearance_from_the_free_arm(learned, tmp_path, vtbt_ha
         assert dist.max() < 0.003  # walked round it (to the motion's 3 mm)
         if method == "fixed":
             assert np.abs(walked[0.03][~near] - walked[0.0][~near]).max() < 0.003  # the rest as it was
+            tool_only = walked[0.03]
+
+    # the palm behind the tool point too (palm_m; the tool points up here, so it lies below)
+    from skills.force_tracking_enclose.clearance import segments_distance
+
+    back = np.array([0.0, -0.05])
+    py_trees.blackboard.Blackboard.clear()
+    node = enclose("fixed", str(d / "demo.npz"), clearance_m=0.03, palm_m=[0.0, 0.05], palm_clearance_m=0.03)
+    node["inputs"].update({"hanger_centre": "{centre}", "free_tip": "{tip}"})
+    tree = grasp_then(node)
+    tree["blackboard"].update(bb)
+    res = vtbt_harness.run_tree(tree, robot=strip_setup(tmp_path / "s", 2e5), max_time_s=60)
+    assert res.status == "SUCCESS", res.reason
+    gripper = [segments_distance(p, p + back, centre, tip) for p in np.array(res.outputs["trajectory"])]
+    print("gripper's nearest to the arm: tool point kept clear", min(segments_distance(p, p + back, centre, tip)
+                                                                      for p in tool_only), "all of it", min(gripper))
+    assert min(segments_distance(p, p + back, centre, tip) for p in tool_only) < 0.02  # it reached into the arm
+    assert min(gripper) > 0.03 - 0.003
 
     from vtbt.errors import VtbtError
 
