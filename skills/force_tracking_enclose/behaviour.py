@@ -295,7 +295,8 @@ class ForceTrackingEnclose(StepwiseSkill):
         self.forces.append([float(v) for v in self.F])
 
     def _clear(self, x: np.ndarray) -> np.ndarray:
-        """``x`` (relative to the grasp) pushed clear of the free arm (clearance_m; as it is if 0)."""
+        """``x`` (relative to the grasp) pushed clear of the free arm: the tool point by clearance_m, then
+        the palm behind it by palm_clearance_m (each as it is where that is off)."""
         if self.keep_out is None:
             return x
         x = clear_of_segment(x, *self.keep_out, self.p["clearance_m"])
@@ -304,7 +305,8 @@ class ForceTrackingEnclose(StepwiseSkill):
         return x
 
     def _keep_out(self) -> tuple[np.ndarray, np.ndarray] | None:
-        """The free arm in the walk's plane, relative to the grasp: (centre, tip), or None without clearance_m."""
+        """The free arm in the walk's plane, relative to the grasp: (centre, tip), or None with neither
+        clearance_m nor palm_m."""
         if self.p["clearance_m"] <= 0 and not any(self.p["palm_m"]):
             return None
         axis = pose(np.zeros(3), self.p["rpy_deg"])[:3, 2][[0, 2]]  # the tool's axis: the palm lies behind it
