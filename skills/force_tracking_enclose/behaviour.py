@@ -202,6 +202,8 @@ class ForceTrackingEnclose(StepwiseSkill):
         if self.anchor.any() and self.demo_grasp is None:
             raise VtbtError(f"node '{self.name}' (force_tracking_enclose): anchor needs the demonstration's grasp, "
                             f"which {self.p['demo']} does not record (x_grasp)")
+        axis = pose(np.zeros(3), self.p["rpy_deg"])[:3, 2][[0, 2]]  # the tool's axis: the palm lies behind it
+        self.palm = [-d * axis for d in self.p["palm_m"]] if any(self.p["palm_m"]) else None
         for key in ("clearance_m", "palm_m"):
             if np.any(self.p[key]) and not all(self.wired(k) for k in ("hanger_centre", "free_tip")):
                 raise VtbtError(f"node '{self.name}' (force_tracking_enclose): {key} {self.p[key]} needs inputs "
@@ -300,18 +302,15 @@ class ForceTrackingEnclose(StepwiseSkill):
         if self.keep_out is None:
             return x
         x = clear_of_segment(x, *self.keep_out, self.p["clearance_m"])
-        if any(self.p["palm_m"]):
+        if self.palm is not None:
             x, self.arm_side = clear_of_arm(x, *self.keep_out, self.p["palm_clearance_m"], *self.palm, self.arm_side)
         return x
 
     def _keep_out(self) -> tuple[np.ndarray, np.ndarray] | None:
         """The free arm in the walk's plane, relative to the grasp: (centre, tip), or None with neither
         clearance_m nor palm_m."""
-        if self.p["clearance_m"] <= 0 and not any(self.p["palm_m"]):
+        if self.p["clearance_m"] <= 0 and self.palm is None:
             return None
-        axis = pose(np.zeros(3), self.p["rpy_deg"])[:3, 2][[0, 2]]  # the tool's axis: the palm lies behind it
-        self.palm = [-d * axis for d in self.p["palm_m"]]
-        self.arm_side = 0  # the side of the arm the last waypoint was moved to (clear_of_arm)
         ends = [self.read(k) for k in ("hanger_centre", "free_tip")]
         return tuple(np.asarray(e, float)[[0, 2]] - self.origin[[0, 2]] for e in ends)
 
@@ -319,6 +318,7 @@ class ForceTrackingEnclose(StepwiseSkill):
     def steps(self) -> Iterator[None]:
         self.origin = np.asarray(self.read("x_grasp"), float)
         self.keep_out = self._keep_out()
+        self.arm_side = 0  # the side of the arm the last waypoint was moved to (clear_of_arm)
         X_d = self.X_d
         if self.demo_grasp is not None:
             X_d = anchored(X_d, (self.demo_grasp - self.origin[[0, 2]]) * self.anchor, self.p["anchor_m"])

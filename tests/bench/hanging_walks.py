@@ -187,7 +187,7 @@ class Station:
         b = self.backend
         for k, v in tree.initial.items():
             _STORAGE.setdefault(k, v)
-        root = tree.build(RunContext(clock=b.clock, robot=b.robot, log=lambda e: None))
+        root = tree.build(RunContext(clock=b.clock, robot=b.robot, log=lambda e: None), seed_blackboard=False)
         monitor = Monitor(None, b.clock.now_s)  # kept in memory: why each node failed, also inside a branch left behind
         attach(root, monitor)
         bt = py_trees.trees.BehaviourTree(root)
