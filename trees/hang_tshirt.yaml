@@ -24,6 +24,7 @@ blackboard:
   tool: [0.0, 90.0, 0.0]            # fingers pointing +x along the search line, closing across the hanger plane
   hanger_centre: [0.70, 0.0, 0.70]  # the hanger as the other hand holds it (known: Sec. III-B)
   free_tip: [0.53, 0.0, 0.65]       # its free (left) arm's tip
+  hook_top: [0.70, 0.0, 0.78]       # the top of its hook, straight up from the centre
   pinch_slipped: false              # set by the watch beside a walk: the shirt slipped out of the pinch
 root:
   name: hang_tshirt
@@ -126,6 +127,9 @@ root:
                   palm_m: [0.05, 0.15]       # the 2F-140's palm behind the fingers, kept off the free arm: where the path relative
                   palm_clearance_m: 0.045    # to the grasp brings it within 4.5 cm (3.5 cm thick either side, the wire 0.7), the
                                              # walk goes under the arm (the medium's held-back and faulted bench walks pressed on it)
+                  fingers_m: [0.05, 0.01]    # the 2F-140's fingers behind and ahead of the tool point, kept 1 cm off the hook's
+                  hook_clearance_m: 0.01     # axis (the wire 0.5 cm, and 0.5 cm): the carry back from a grasp 5 cm right of the
+                                             # demonstration's ends at the hook (the medium's runs 5 and 9: a finger 32 N on it)
                   force_limit_px: 14.0       # protects the gel; it does not catch a slip of the pinch (2 x 0.8 x 20 N = 32 N):
                                              # measured at a 10 N grip, the mean read 3-7 px at 13-16 N (markers saturate where the shirt covers little of the gel)
                   # Algorithm 2 as the station needs it (the paper's defaults in vtbt skills force_tracking_enclose):
@@ -141,7 +145,7 @@ root:
                   rebase: true             # compare shear relative to the grasp's: a pinch that already reads 4.6 px
                                            # (seed 2; the demonstration's read 0.3) made the tracker pull less all the way
                   timeout_s: 300.0
-                inputs: {x_grasp: "{x_grasp}", hanger_centre: "{hanger_centre}", free_tip: "{free_tip}"}
+                inputs: {x_grasp: "{x_grasp}", hanger_centre: "{hanger_centre}", free_tip: "{free_tip}", hook_top: "{hook_top}"}
                 outputs: {peak_force_px: "{peak_force_px}", trajectory: "{trajectory}", forces: "{forces}", x_end: "{x_end}",
                           stopped_by: "{stopped_by}"}
               - skill: collar_margin

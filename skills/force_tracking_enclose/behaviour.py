@@ -31,7 +31,7 @@ from vtbt.bt.registry import register_skill
 from vtbt.errors import VtbtError
 from vtbt.robot.interfaces import Arm, TactileSensor
 
-from .clearance import clear_of_arm, clear_of_segment
+from .clearance import back_off, clear_of_arm, clear_of_segment
 from .demo import SHEAR_SOURCES, anchored, demo_grasp, read_demo, shear_source, shear_unit
 from .model import ForceTracker
 
@@ -152,6 +152,11 @@ class ForceTrackingEnclose(StepwiseSkill):
                         "under the arm, or over it, until it is ([0, 0]: none; needs hanger_centre and free_tip)"),
         "palm_clearance_m": Param("float", 0.05, "how far palm_m keeps the palm's axis from the free arm's (the 2F-140's "
                                   "palm is 3.5 cm thick either side, the hanger's wire 0.7)", range=(0.0, 0.2)),
+        "fingers_m": Param("vec2", [0.0, 0.0], "the fingers along the tool's axis, from behind the tool point to ahead "
+                           "of it (m; the 2F-140's 0.05 and 0.01), kept hook_clearance_m from the hanger's hook"),
+        "hook_clearance_m": Param("float", 0.0, "keep fingers_m this far from the hook's stem (hanger_centre to hook_top, "
+                                  "its axis; the wire is 0.5 cm thick): a waypoint that comes nearer is drawn back along "
+                                  "the tool's axis until it is (0: off)", range=(0.0, 0.2)),
         "explore_m": Param("float", 0.01, "gradient: exploration step", range=(1e-4, 0.1)),
         "damping_px_per_m": Param("float", 50.0, "gradient: damping of the least-squares step", range=(0.0, None)),
         "timeout_s": Param("float", 120.0, "FAILURE if the motion takes longer", range=(0.0, None)),
@@ -161,6 +166,8 @@ class ForceTrackingEnclose(StepwiseSkill):
         "hanger_centre": Port("vec3", "the hanger's centre (world, m): with free_tip, the arm clearance_m keeps clear "
                               "of", default=None),
         "free_tip": Port("vec3", "the tip of the hanger's free arm (world, m)", default=None),
+        "hook_top": Port("vec3", "the top of the hanger's hook (world, m): with hanger_centre, the stem "
+                         "hook_clearance_m keeps the fingers clear of", default=None),
     }
     outputs = {
         "trajectory": Port("list", "waypoints reached, world (x, z) in the walk's plane"),
@@ -178,6 +185,9 @@ class ForceTrackingEnclose(StepwiseSkill):
     def params_problems(cls, params: dict[str, Any]) -> list[tuple[str, str]]:
         if not 0 <= params["palm_m"][0] <= params["palm_m"][1]:
             return [("palm_m", f"{list(params['palm_m'])}: from and to behind the tool point, from <= to")]
+        if min(params["fingers_m"]) < 0:
+            return [("fingers_m", f"{list(params['fingers_m'])}: how far behind and how far ahead of the tool point, "
+                                  f"both >= 0")]
         if params["below_px"] >= 0 and params["above_px"] < 0:
             return [("below_px", "needs above_px >= 0 (with above_px -1 the paper's Eq. 4 already moves the path both "
                                  "ways, so the dead band would be ignored)")]
@@ -204,6 +214,11 @@ class ForceTrackingEnclose(StepwiseSkill):
                             f"which {self.p['demo']} does not record (x_grasp)")
         axis = pose(np.zeros(3), self.p["rpy_deg"])[:3, 2][[0, 2]]  # the tool's axis: the palm lies behind it
         self.palm = [-d * axis for d in self.p["palm_m"]] if any(self.p["palm_m"]) else None
+        self.axis = axis
+        self.fingers = [-self.p["fingers_m"][0] * axis, self.p["fingers_m"][1] * axis]
+        if self.p["hook_clearance_m"] > 0 and not all(self.wired(k) for k in ("hanger_centre", "hook_top")):
+            raise VtbtError(f"node '{self.name}' (force_tracking_enclose): hook_clearance_m "
+                            f"{self.p['hook_clearance_m']:g} needs inputs hanger_centre and hook_top (the hook's stem)")
         for key in ("clearance_m", "palm_m"):
             if np.any(self.p[key]) and not all(self.wired(k) for k in ("hanger_centre", "free_tip")):
                 raise VtbtError(f"node '{self.name}' (force_tracking_enclose): {key} {self.p[key]} needs inputs "
@@ -297,22 +312,30 @@ class ForceTrackingEnclose(StepwiseSkill):
         self.forces.append([float(v) for v in self.F])
 
     def _clear(self, x: np.ndarray) -> np.ndarray:
-        """``x`` (relative to the grasp) pushed clear of the free arm: the tool point by clearance_m, then
-        the palm behind it by palm_clearance_m (each as it is where that is off)."""
+        """``x`` (relative to the grasp) pushed clear of the hanger: the tool point off the free arm by
+        clearance_m, the fingers off the hook by hook_clearance_m, then the palm off the free arm by
+        palm_clearance_m (each as it is where that is off)."""
         if self.keep_out is None:
             return x
         x = clear_of_segment(x, *self.keep_out, self.p["clearance_m"])
+        if self.hook is not None:  # before the palm: moving up or down keeps the fingers as far from the upright stem
+            x = back_off(x, *self.hook, self.p["hook_clearance_m"], *self.fingers, self.axis)
         if self.palm is not None:
             x, self.arm_side = clear_of_arm(x, *self.keep_out, self.p["palm_clearance_m"], *self.palm, self.arm_side)
         return x
 
     def _keep_out(self) -> tuple[np.ndarray, np.ndarray] | None:
-        """The free arm in the walk's plane, relative to the grasp: (centre, tip), or None with neither
-        clearance_m nor palm_m."""
-        if self.p["clearance_m"] <= 0 and self.palm is None:
+        """The free arm in the walk's plane, relative to the grasp: (centre, tip), or None where nothing
+        is kept clear (an arm not kept clear is never read: (0, 0)). Sets self.hook: (centre, top) of
+        the hook's stem, or None."""
+        self.hook = None
+        if self.p["clearance_m"] <= 0 and self.palm is None and self.p["hook_clearance_m"] <= 0:
             return None
-        ends = [self.read(k) for k in ("hanger_centre", "free_tip")]
-        return tuple(np.asarray(e, float)[[0, 2]] - self.origin[[0, 2]] for e in ends)
+        ends = [self.read(k) if self.wired(k) else self.origin for k in ("hanger_centre", "free_tip", "hook_top")]
+        centre, tip, top = (np.asarray(e, float)[[0, 2]] - self.origin[[0, 2]] for e in ends)
+        if self.p["hook_clearance_m"] > 0:
+            self.hook = (centre, top)
+        return centre, tip
 
     # -- the three ways of choosing the next waypoint -------------------------------------------
     def steps(self) -> Iterator[None]:

@@ -12,6 +12,12 @@ tip and a few centimetres under the arm's height puts the palm into the arm (mea
 small at a search line of 0.55 m, seed 0: the palm pressed 33 N on the free arm and held the walk
 back; at 0.41 the right finger, 25 N). ``clear_of_arm`` keeps the palm clear as well: the tool point
 goes down under the arm (or up over it, if it is above), no further than it must.
+
+Nor is the free arm all of the hanger. The carry back over the arm ends a fixed distance left of
+the grasp, so a grasp further right ends it at the hook's stem (measured on the medium's bench runs 5
+and 9, grasped at 0.745 and 0.788: the right finger pressed 32 N on the stem and held the arm 2 cm
+off its last waypoint, 5 cm past the demonstration's end). ``back_off`` draws the tool point back
+along the tool's axis, as the gripper would withdraw, until its fingers are clear of the stem.
 """
 
 from __future__ import annotations
@@ -72,9 +78,26 @@ def clear_of_arm(x: np.ndarray, a: np.ndarray, b: np.ndarray, clearance_m: float
     if side == 0:
         ab = b - a
         side = 1 if abs(ab[0]) > 1e-12 and x[1] > a[1] + ab[1] * (x[0] - a[0]) / ab[0] else -1
-    up = np.array([0.0, float(side)])
+    return _moved_clear(x, a, b, clearance_m, near, far, np.array([0.0, float(side)]), step_m, most_m), side
+
+
+def back_off(x: np.ndarray, a: np.ndarray, b: np.ndarray, clearance_m: float, near: np.ndarray, far: np.ndarray,
+             axis: np.ndarray, step_m: float = 0.001, most_m: float = 0.4) -> np.ndarray:
+    """``x`` (2,), the tool point, drawn back against the tool's ``axis`` (unit, in the walk's
+    plane) by the least that keeps the fingers - the segment from ``x + near`` to ``x + far`` -
+    ``clearance_m`` from the segment ``a``-``b`` (the hook's stem); unchanged if they already are."""
+    x, a, b, near, far, axis = (np.asarray(v, float) for v in (x, a, b, near, far, axis))
+    if clearance_m <= 0 or segments_distance(x + near, x + far, a, b) >= clearance_m:
+        return x
+    return _moved_clear(x, a, b, clearance_m, near, far, -axis / np.linalg.norm(axis), step_m, most_m)
+
+
+def _moved_clear(x: np.ndarray, a: np.ndarray, b: np.ndarray, clearance_m: float, near: np.ndarray, far: np.ndarray,
+                 direction: np.ndarray, step_m: float, most_m: float) -> np.ndarray:
+    """``x`` moved along ``direction`` (unit) in steps of ``step_m`` until ``x + near``-``x + far`` is
+    ``clearance_m`` from ``a``-``b``, or by ``most_m``."""
     for k in range(1, int(most_m / step_m) + 1):
-        y = x + up * (k * step_m)
+        y = x + direction * (k * step_m)
         if segments_distance(y + near, y + far, a, b) >= clearance_m:
-            return y, side
-    return x + up * most_m, side
+            return y
+    return x + direction * most_m

@@ -78,6 +78,28 @@ def test_the_gripper_behind_the_tool_point_is_kept_clear_too():
     assert segments_distance(np.array([-1.0, 0.0]), np.array([1.0, 0.0]), np.array([0.0, -1.0]), np.array([0.0, 1.0])) == 0
 
 
+def test_fingers_coming_at_the_hook_are_drawn_back_along_the_tool_axis():
+    """The carry back over the free arm, 36 cm above a grasp 5 cm right of the demonstration's, ends
+    with the fingers in the hook's stem (the medium's bench run 5: a finger 32 N on it). Drawn back
+    along the tool's axis (+x here), each waypoint stops where the fingers' front is 1 cm from the
+    stem's axis, no nearer; the height is kept, and waypoints already clear walk as they were."""
+    from skills.force_tracking_enclose.clearance import back_off, segments_distance
+
+    stem = (np.array([0.70, 0.70]), np.array([0.70, 0.78]))
+    axis = np.array([1.0, 0.0])
+    near, far = np.array([-0.05, 0.0]), np.array([0.01, 0.0])  # the 2F-140's fingers about the tool point
+    path = np.stack([np.linspace(0.60, 0.72, 13), np.full(13, 0.73)], axis=1)
+    kept = np.array([back_off(p, *stem, 0.01, near, far, axis) for p in path])
+    gap = np.array([segments_distance(p + near, p + far, *stem) for p in kept])
+    assert (gap >= 0.01 - 1e-9).all() and (gap < 0.01 + 0.0011).any()  # clear, and no further than it must
+    clear = np.array([segments_distance(p + near, p + far, *stem) for p in path]) >= 0.01
+    assert clear.sum() == 9 and np.array_equal(kept[clear], path[clear])
+    assert np.allclose(kept[~clear][:, 0], 0.68, atol=0.0011) and np.array_equal(kept[:, 1], path[:, 1])
+    assert np.array_equal(back_off(path[-1], *stem, 0.0, near, far, axis), path[-1])  # off: as walked
+    above = np.array([0.70, 0.80])  # over the stem's top by more than the clearance: as it is
+    assert np.array_equal(back_off(above, *stem, 0.01, near, far, axis), above)
+
+
 def test_a_palm_given_back_to_front_is_refused_at_its_line(tmp_path):
     from vtbt.bt.loader import load_tree
     from vtbt.errors import TreeLoadError
@@ -86,4 +108,7 @@ def test_a_palm_given_back_to_front_is_refused_at_its_line(tmp_path):
     tree.write_text("tree: t\nroot:\n  skill: force_tracking_enclose\n  params:\n    demo: d.npz\n"
                     "    palm_m: [0.15, 0.05]\n  inputs: {x_grasp: \"{g}\", hanger_centre: \"{c}\", free_tip: \"{t}\"}\n")
     with pytest.raises(TreeLoadError, match=r"t.yaml:6.*param 'palm_m' \[0.15, 0.05\]: from and to"):
+        load_tree(str(tree))
+    tree.write_text(tree.read_text().replace("palm_m: [0.15, 0.05]", "fingers_m: [-0.05, 0.01]"))
+    with pytest.raises(TreeLoadError, match=r"t.yaml:6.*param 'fingers_m' \[-0.05, 0.01\]: how far behind"):
         load_tree(str(tree))

@@ -422,7 +422,7 @@ def test_a_walk_keeps_its_clearance_from_the_free_arm(learned, tmp_path, vtbt_ha
         assert dist.max() < 0.003  # walked round it (to the motion's 3 mm)
         if method == "fixed":
             assert np.abs(walked[0.03][~near] - walked[0.0][~near]).max() < 0.003  # the rest as it was
-            tool_only = walked[0.03]
+            tool_only, plain = walked[0.03], walked[0.0]
 
     # the palm behind the tool point too (palm_m; the tool points up here, so it lies below)
     from skills.force_tracking_enclose.clearance import segments_distance
@@ -441,7 +441,33 @@ def test_a_walk_keeps_its_clearance_from_the_free_arm(learned, tmp_path, vtbt_ha
     assert min(segments_distance(p, p + back, centre, tip) for p in tool_only) < 0.02  # it reached into the arm
     assert min(gripper) > 0.03 - 0.003
 
+    # the fingers ahead of the tool point kept off a hook's stem: here a wire 1.5 cm over the path's end
+    end = g + np.array([-0.05, -0.07])
+    stem = (end + [-0.01, 0.015], end + [0.005, 0.015])
+    py_trees.blackboard.Blackboard.clear()
+    node = enclose("fixed", str(d / "demo.npz"), fingers_m=[0.0, 0.01], hook_clearance_m=0.01)
+    node["inputs"].update({"hanger_centre": "{stem_a}", "hook_top": "{stem_b}"})
+    tree = grasp_then(node)
+    tree["blackboard"].update({k: [float(p[0]), 0.0, float(p[1])] for k, p in zip(("stem_a", "stem_b"), stem)})
+    res = vtbt_harness.run_tree(tree, robot=strip_setup(tmp_path / "s", 2e5), max_time_s=60)
+    assert res.status == "SUCCESS", res.reason
+    kept = np.array(res.outputs["trajectory"])
+    ahead = np.array([0.0, 0.01])
+    before = np.array([segments_distance(p, p + ahead, *stem) for p in plain])
+    after = np.array([segments_distance(p, p + ahead, *stem) for p in kept])
+    print("fingers' nearest to the stem: walked as it was", before.min(), "kept off it", after.min())
+    moved = before < 0.01
+    assert before.min() < 0.006 and moved.sum() >= 2  # the fingers would have reached the wire
+    assert after.min() >= 0.01 - 1e-9
+    assert np.abs(kept[~moved] - plain[~moved]).max() < 1e-9  # the rest as it was
+    assert (kept[moved][:, 1] < plain[moved][:, 1]).all() and np.allclose(kept[moved][:, 0], plain[moved][:, 0])
+
     from vtbt.errors import VtbtError
+
+    with pytest.raises(VtbtError, match=r"hook_clearance_m 0.01 needs inputs hanger_centre and hook_top"):
+        vtbt_harness.run_tree({"tree": "t", "blackboard": {"grasp": GRASP}, "root": {
+            **enclose("fixed", str(d / "demo.npz"), hook_clearance_m=0.01), "name": "hook"}},
+            robot=strip_setup(tmp_path / "s3", 2e5), max_time_s=5)
 
     tree = {"tree": "t", "blackboard": {"grasp": GRASP},
             "root": {**enclose("fixed", str(d / "demo.npz"), clearance_m=0.03), "name": "clear"}}
