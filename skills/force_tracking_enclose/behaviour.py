@@ -315,32 +315,32 @@ class ForceTrackingEnclose(StepwiseSkill):
         """``x`` (relative to the grasp) pushed clear of the hanger: the tool point off the free arm by
         clearance_m, the fingers off the hook by hook_clearance_m, then the palm off the free arm by
         palm_clearance_m (each as it is where that is off)."""
-        if self.keep_out is None:
-            return x
-        x = clear_of_segment(x, *self.keep_out, self.p["clearance_m"])
-        if self.hook is not None:  # before the palm: moving up or down keeps the fingers as far from the upright stem
+        if self.keep_out is not None:
+            x = clear_of_segment(x, *self.keep_out, self.p["clearance_m"])
+        if self.hook is not None:  # before the palm: its move is up or down, along the upright stem, not back to it
             x = back_off(x, *self.hook, self.p["hook_clearance_m"], *self.fingers, self.axis)
         if self.palm is not None:
             x, self.arm_side = clear_of_arm(x, *self.keep_out, self.p["palm_clearance_m"], *self.palm, self.arm_side)
         return x
 
+    def _in_plane(self, key: str) -> np.ndarray:
+        """An input point of the hanger in the walk's plane, relative to the grasp."""
+        return np.asarray(self.read(key), float)[[0, 2]] - self.origin[[0, 2]]
+
     def _keep_out(self) -> tuple[np.ndarray, np.ndarray] | None:
-        """The free arm in the walk's plane, relative to the grasp: (centre, tip), or None where nothing
-        is kept clear (an arm not kept clear is never read: (0, 0)). Sets self.hook: (centre, top) of
-        the hook's stem, or None."""
-        self.hook = None
-        if self.p["clearance_m"] <= 0 and self.palm is None and self.p["hook_clearance_m"] <= 0:
+        """The free arm in the walk's plane, relative to the grasp: (centre, tip), or None with neither
+        clearance_m nor palm_m."""
+        if self.p["clearance_m"] <= 0 and self.palm is None:
             return None
-        ends = [self.read(k) if self.wired(k) else self.origin for k in ("hanger_centre", "free_tip", "hook_top")]
-        centre, tip, top = (np.asarray(e, float)[[0, 2]] - self.origin[[0, 2]] for e in ends)
-        if self.p["hook_clearance_m"] > 0:
-            self.hook = (centre, top)
-        return centre, tip
+        return self._in_plane("hanger_centre"), self._in_plane("free_tip")
 
     # -- the three ways of choosing the next waypoint -------------------------------------------
     def steps(self) -> Iterator[None]:
         self.origin = np.asarray(self.read("x_grasp"), float)
         self.keep_out = self._keep_out()
+        self.hook = None  # the hook's stem: (centre, top)
+        if self.p["hook_clearance_m"] > 0:
+            self.hook = (self._in_plane("hanger_centre"), self._in_plane("hook_top"))
         self.arm_side = 0  # the side of the arm the last waypoint was moved to (clear_of_arm)
         X_d = self.X_d
         if self.demo_grasp is not None:
