@@ -223,3 +223,35 @@ def test_hanging_walks_says_what_the_pinch_holds():
     assert lower["nearest"][0][:3] == ["b", 4, 6] and lower["collar_end_cm"] > 15.0
     table = MujocoBackend(robot="robots/gen3_table/setup.yaml").model
     assert walks.held_part(table, mesh.points, corner) == {}  # a station without a shirt
+
+
+def test_eq3_prediction_bench_scores_the_corrected_field_against_the_uncorrected(tmp_path, capsys):
+    """tests/bench/eq3_prediction.py on a kept fixed walk whose readings are an exact affine
+    distortion of N_o along the demonstration's path (the paper's premise): the paper's Eq. 3
+    predicts them (to the fit's numerics), N_o does not; a bad variant is named before anything runs."""
+    import json
+
+    import numpy as np
+
+    import skills  # noqa: F401
+    from skills.force_tracking_enclose.collect import task_tree, walk_node
+    from skills.force_tracking_enclose.demo import read_demo
+    from skills.force_tracking_enclose.train import load_field
+
+    params = walk_node(task_tree())["params"]
+    X_d, _, _ = read_demo(params["demo"])
+    F = load_field(params["field"]).numpy(X_d) @ np.array([[1.6, 0.2], [-0.1, 1.3]]).T + [0.8, -0.5]
+    grasp = [0.70, -0.03, 0.41]
+    walk = {"x_grasp": grasp, "trajectory": (X_d + [grasp[0], grasp[2]]).tolist(), "forces": F.tolist()}
+    (tmp_path / "medium_fixed_0.json").write_text(json.dumps({"key": "-", "result": walk}))
+    script = bench_script("eq3_prediction")
+    assert script.main(["--shirts", "medium", "--runs", str(tmp_path),
+                        "--variant", "paper:forget=1,prior_points=0,min_force_px=0.2,fit_informative_only=0"]) == 0
+    out = capsys.readouterr().out
+    print(out)
+    paper = next(line for line in out.splitlines() if line.strip().startswith("paper")).split()
+    nt, no = (float(paper[i].split("/")[0]) for i in (2, 4))
+    assert nt < 0.01 and no > 0.3
+    with pytest.raises(SystemExit):
+        script.main(["--runs", str(tmp_path), "--variant", "typo:forgett=1"])
+    assert "no such walk param ['forgett']" in capsys.readouterr().err
