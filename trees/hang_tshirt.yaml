@@ -128,7 +128,7 @@ root:
                   palm_clearance_m: 0.045    # to the grasp brings it within 4.5 cm (3.5 cm thick either side, the wire 0.7), the
                                              # walk goes under the arm (the medium's held-back and faulted bench walks pressed on it)
                   fingers_m: [0.05, 0.01]    # the 2F-140's fingers behind and ahead of the tool point, kept 1 cm off the hook's
-                  hook_clearance_m: 0.01     # axis (the wire 0.5 cm, and 0.5 cm): the carry back from a grasp 5 cm right of the
+                  hook_clearance_m: 0.01     # axis (its wire 0.5 cm in radius, +0.5): the carry back from a grasp 5 cm right of the
                                              # demonstration's ends at the hook (the medium's runs 5 and 9: a finger 32 N on it)
                   force_limit_px: 14.0       # protects the gel; it does not catch a slip of the pinch (2 x 0.8 x 20 N = 32 N):
                                              # measured at a 10 N grip, the mean read 3-7 px at 13-16 N (markers saturate where the shirt covers little of the gel)

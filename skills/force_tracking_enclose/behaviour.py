@@ -155,7 +155,7 @@ class ForceTrackingEnclose(StepwiseSkill):
         "fingers_m": Param("vec2", [0.0, 0.0], "the fingers along the tool's axis, from behind the tool point to ahead "
                            "of it (m; the 2F-140's 0.05 and 0.01), kept hook_clearance_m from the hanger's hook"),
         "hook_clearance_m": Param("float", 0.0, "keep fingers_m this far from the hook's stem (hanger_centre to hook_top, "
-                                  "its axis; the wire is 0.5 cm thick): a waypoint that comes nearer is drawn back along "
+                                  "its axis; the wire is 0.5 cm in radius): a waypoint that comes nearer is drawn back along "
                                   "the tool's axis until it is (0: off)", range=(0.0, 0.2)),
         "explore_m": Param("float", 0.01, "gradient: exploration step", range=(1e-4, 0.1)),
         "damping_px_per_m": Param("float", 50.0, "gradient: damping of the least-squares step", range=(0.0, None)),

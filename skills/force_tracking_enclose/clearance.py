@@ -85,7 +85,9 @@ def back_off(x: np.ndarray, a: np.ndarray, b: np.ndarray, clearance_m: float, ne
              axis: np.ndarray, step_m: float = 0.001, most_m: float = 0.4) -> np.ndarray:
     """``x`` (2,), the tool point, drawn back against the tool's ``axis`` (unit, in the walk's
     plane) by the least that keeps the fingers - the segment from ``x + near`` to ``x + far`` -
-    ``clearance_m`` from the segment ``a``-``b`` (the hook's stem); unchanged if they already are."""
+    ``clearance_m`` from the segment ``a``-``b`` (the hook's stem); unchanged if they already are.
+    The fingers must come at the stem from behind, as the carry back does: a tool point already past
+    it would be drawn back through it."""
     x, a, b, near, far, axis = (np.asarray(v, float) for v in (x, a, b, near, far, axis))
     if clearance_m <= 0 or segments_distance(x + near, x + far, a, b) >= clearance_m:
         return x
