@@ -34,13 +34,11 @@ def variant(text: str) -> tuple[str, dict[str, float]]:
         raise argparse.ArgumentTypeError(f"--variant {text!r}: NAME:param=value[,param=value]")
     changes = {}
     for item in body.split(","):
-        key, eq, value = item.partition("=")
+        key, _, value = item.partition("=")
         try:
-            changes[key.strip()] = float(value)
+            changes[key.strip()] = float(value)  # a flag as 0 or 1
         except ValueError:
             raise argparse.ArgumentTypeError(f"--variant {text!r}: {item!r} is not param=number") from None
-        if not eq:
-            raise argparse.ArgumentTypeError(f"--variant {text!r}: {item!r} is not param=number")
     return name, changes
 
 
