@@ -216,13 +216,11 @@ class ForceTrackingEnclose(StepwiseSkill):
         self.palm = [-d * axis for d in self.p["palm_m"]] if any(self.p["palm_m"]) else None
         self.axis = axis
         self.fingers = [-self.p["fingers_m"][0] * axis, self.p["fingers_m"][1] * axis]
-        if self.p["hook_clearance_m"] > 0 and not all(self.wired(k) for k in ("hanger_centre", "hook_top")):
-            raise VtbtError(f"node '{self.name}' (force_tracking_enclose): hook_clearance_m "
-                            f"{self.p['hook_clearance_m']:g} needs inputs hanger_centre and hook_top (the hook's stem)")
-        for key in ("clearance_m", "palm_m"):
-            if np.any(self.p[key]) and not all(self.wired(k) for k in ("hanger_centre", "free_tip")):
+        arm, stem = ("free_tip", "the free arm it keeps clear of"), ("hook_top", "the hook's stem")
+        for key, (end, what) in (("clearance_m", arm), ("palm_m", arm), ("hook_clearance_m", stem)):
+            if np.any(self.p[key]) and not all(self.wired(k) for k in ("hanger_centre", end)):
                 raise VtbtError(f"node '{self.name}' (force_tracking_enclose): {key} {self.p[key]} needs inputs "
-                                f"hanger_centre and free_tip (the free arm it keeps clear of)")
+                                f"hanger_centre and {end} ({what})")
         self.field = None
         if self.p["method"] == "tracking":
             if not self.p["field"]:
