@@ -62,7 +62,10 @@ def tracker_options(params: dict[str, Any]) -> dict[str, Any]:
             "horizon": int(get("horizon")), "max_step_m": float(get("max_step_m")), "forget": float(get("forget")),
             "max_shift_m": float(get("max_shift_m")), "above_px": None if above < 0 else above,
             "below_px": None if below < 0 else below,
-            "w0": np.asarray(get("offset_m"), float)}
+            "w0": np.asarray(get("offset_m"), float),
+            "bounds": None if int(get("shift_bounds_from")) < 0 else (int(get("shift_bounds_from")),
+                                                                     np.asarray(get("shift_lo_m"), float),
+                                                                     np.asarray(get("shift_hi_m"), float))}
 
 
 @register_skill("force_tracking_enclose")
@@ -108,6 +111,12 @@ class ForceTrackingEnclose(StepwiseSkill):
         "max_step_m": Param("float", 0.01, "tracking: the most the shift may change per waypoint", range=(1e-4, 0.1)),
         "max_shift_m": Param("float", 0.1, "tracking: the most the shift may reach in each axis (keep it where D "
                              "has samples: beyond, the field extrapolates)", range=(1e-3, 0.5)),
+        "shift_bounds_from": Param("int", -1, "tracking: from this waypoint on, Eq. 4's shift w stays within shift_lo_m "
+                                   "and shift_hi_m - a task constraint the tracking may not trade away (the medium's "
+                                   "lift past and over the free tip may reach further, never less far); before it the "
+                                   "range narrows by max_step_m per waypoint (-1: off, the paper)", range=(-1, None)),
+        "shift_lo_m": Param("vec2", [0.0, 0.0], "tracking: the least shift (dx, dz; m) from shift_bounds_from on"),
+        "shift_hi_m": Param("vec2", [0.0, 0.0], "tracking: the most shift (dx, dz; m) from shift_bounds_from on"),
         "above_px": Param("float", -1.0, "tracking: if >= 0, Eq. 4 moves the path only where it would pull harder "
                           "than the demonstration by more than this (px); -1: both ways, the paper", range=(-1.0, None)),
         "below_px": Param("float", -1.0, "tracking, with above_px: if >= 0, Eq. 4 also moves the path where it would "
@@ -188,6 +197,9 @@ class ForceTrackingEnclose(StepwiseSkill):
         if min(params["fingers_m"]) < 0:
             return [("fingers_m", f"{list(params['fingers_m'])}: how far behind and how far ahead of the tool point, "
                                   f"both >= 0")]
+        if params["shift_bounds_from"] >= 0 and not all(a <= b for a, b in zip(params["shift_lo_m"], params["shift_hi_m"])):
+            return [("shift_lo_m", f"{list(params['shift_lo_m'])}: each axis at most shift_hi_m's "
+                                   f"{list(params['shift_hi_m'])}")]
         if params["below_px"] >= 0 and params["above_px"] < 0:
             return [("below_px", "needs above_px >= 0 (with above_px -1 the paper's Eq. 4 already moves the path both "
                                  "ways, so the dead band would be ignored)")]

@@ -159,8 +159,8 @@ def fit_affine(No: TactileField, X_run: np.ndarray, F_run: np.ndarray, *, min_po
 def shift_trajectory(No: TactileField, A: np.ndarray, b: np.ndarray, X_d: np.ndarray, F_d: np.ndarray, *,
                      w0: np.ndarray | None = None, affine: bool = False, iters: int = 8,
                      max_shift_m: float = 0.1, h: float = 1e-4,
-                     above_px: float | None = None,
-                     below_px: float | None = None) -> tuple[np.ndarray, np.ndarray, float, float]:
+                     above_px: float | None = None, below_px: float | None = None,
+                     bounds: tuple[np.ndarray, np.ndarray] | None = None) -> tuple[np.ndarray, np.ndarray, float, float]:
     """Eq. 4 over the remaining demonstration ``X_d, F_d``: returns (M, w, error before, after).
 
     Minimises the paper's objective, the mean force-tracking error ``||N_t(M x + w) - F^d||`` (N)
@@ -178,12 +178,14 @@ def shift_trajectory(No: TactileField, A: np.ndarray, b: np.ndarray, X_d: np.nda
     comes back once the shirt pulls much less than demonstrated (one-sided, nothing pulls it back:
     measured on a stiff large shirt, the path moved 5.7 cm in and the shear fell to 2.8 px where the
     demonstration read 6.6, and the collar missed the tip). None: a moved path stays.
+    ``bounds``: (lo, hi), each axis's range for ``w`` (default +-``max_shift_m``).
     """
     X_d, F_d = np.asarray(X_d, float), np.asarray(F_d, float)
     n = len(X_d)
     A, b = np.asarray(A, float), np.asarray(b, float)
     p = np.concatenate([np.eye(2).ravel(), np.zeros(2) if w0 is None else np.asarray(w0, float)])
     free = np.arange(6) if affine else np.arange(4, 6)
+    lo, hi = (np.full(2, -max_shift_m), np.full(2, max_shift_m)) if bounds is None else map(np.asarray, bounds)
 
     def points(q: np.ndarray) -> np.ndarray:
         return X_d @ q[:4].reshape(2, 2).T + q[4:]
@@ -230,7 +232,7 @@ def shift_trajectory(No: TactileField, A: np.ndarray, b: np.ndarray, X_d: np.nda
         for frac in (1.0, 0.5, 0.25, 0.1):  # backtracking: keep only steps that lower the cost
             q = p.copy()
             q[free] += frac * step
-            q[4:] = np.clip(q[4:], -max_shift_m, max_shift_m)
+            q[4:] = np.clip(q[4:], lo, hi)
             c = cost(residuals(points(q)))
             if c < best:
                 p, best = q, c
@@ -248,15 +250,16 @@ class ForceTracker:
     only, not the whole remainder: far points lie where D has no samples and the field
     extrapolates), ``max_step_m`` (how much the shift may change per waypoint), ``max_shift_m`` (how far
     it may go in all: where D has samples), ``forget`` and ``count_expected`` (see :func:`fit_affine`),
-    ``above_px`` and ``below_px`` (see :func:`shift_trajectory`) and ``w0`` (the shift the walk starts
-    from; the paper's is zero).
+    ``above_px`` and ``below_px`` (see :func:`shift_trajectory`), ``w0`` (the shift the walk starts
+    from; the paper's is zero) and ``bounds`` (see :meth:`limits`).
     """
 
     def __init__(self, No: TactileField, X_d: np.ndarray, F_d: np.ndarray, *, affine: bool = False,
                  min_points: int = 6, min_force_n: float = 0.2, iters: int = 8, max_step_m: float = 0.01,
                  informative_only: bool = False, prior_points: float = 0.0, horizon: int = 0,
                  forget: float = 1.0, max_shift_m: float = 0.1, above_px: float | None = None,
-                 count_expected: bool = False, w0: np.ndarray | None = None, below_px: float | None = None):
+                 count_expected: bool = False, w0: np.ndarray | None = None, below_px: float | None = None,
+                 bounds: tuple[int, np.ndarray, np.ndarray] | None = None):
         self.No, self.X_d, self.F_d = No, np.asarray(X_d, float), np.asarray(F_d, float)
         self.affine, self.min_points, self.min_force_n, self.iters = affine, min_points, min_force_n, iters
         self.max_step_m = max_step_m  # a fit on the first few, nearly equal readings is ill-conditioned
@@ -264,6 +267,7 @@ class ForceTracker:
         self.informative_only, self.prior_points, self.horizon = informative_only, prior_points, horizon
         self.forget, self.max_shift_m = forget, max_shift_m  # the shift stays where D has samples
         self.above_px, self.below_px, self.count_expected = above_px, below_px, count_expected
+        self.bounds = None if bounds is None else (int(bounds[0]), np.asarray(bounds[1], float), np.asarray(bounds[2], float))
         self.X_run: list[np.ndarray] = []
         self.F_run: list[np.ndarray] = []
         self.P_run: list[np.ndarray] = []  # N_o at each visited waypoint
@@ -293,9 +297,23 @@ class ForceTracker:
         self._w_from = self.w.copy()  # the most the shift may change is counted per waypoint
         return self.replan(t)
 
+    def limits(self, j: int) -> tuple[np.ndarray, np.ndarray]:
+        """The range of the shift at waypoint ``j``: +-``max_shift_m``, narrowed by ``bounds`` = (k, lo,
+        hi), a task constraint kept through Eq. 4: from waypoint k on the shift stays in [lo, hi] (the
+        medium's lift past and over the free tip may reach further, never less far). The range widens
+        by ``max_step_m`` per waypoint before k, so the shift comes into it at the pace it may move."""
+        lo, hi = np.full(2, -self.max_shift_m), np.full(2, self.max_shift_m)
+        if self.bounds is None:
+            return lo, hi
+        k, b_lo, b_hi = self.bounds
+        slack = max(0, k - j) * self.max_step_m
+        return np.clip(b_lo - slack, lo, hi), np.clip(b_hi + slack, lo, hi)
+
     def replan(self, t: int) -> np.ndarray:
         """Waypoint ``t + 1`` from all readings so far: after :meth:`next_waypoint`, again after each
         reading taken on the way there (the shift still changes by at most ``max_step_m`` in all)."""
+        lo, hi = self.limits(t + 1)
+        self.w = np.clip(self.w, lo, hi)  # without evidence too: the bounds are the task's, not the field's
         if len(self.X_run) < self.min_points:  # the paper: the demonstration's own next point while t < 6
             return self.X_d[t + 1] + self.w  # (readings taken on the way count too)
         self.A, self.b, self.active = fit_affine(self.No, np.array(self.X_run), np.array(self.F_run),
@@ -309,6 +327,6 @@ class ForceTracker:
         self.M, w, _, _ = shift_trajectory(self.No, self.A, self.b, self.X_d[t + 1:end], self.F_d[t + 1:end],
                                            w0=self.w, affine=self.affine, iters=self.iters,
                                            max_shift_m=self.max_shift_m, above_px=self.above_px,
-                                           below_px=self.below_px)
-        self.w = self._w_from + np.clip(w - self._w_from, -self.max_step_m, self.max_step_m)
+                                           below_px=self.below_px, bounds=(lo, hi))
+        self.w = np.clip(self._w_from + np.clip(w - self._w_from, -self.max_step_m, self.max_step_m), lo, hi)
         return self.M @ self.X_d[t + 1] + self.w

@@ -112,3 +112,6 @@ def test_a_palm_given_back_to_front_is_refused_at_its_line(tmp_path):
     tree.write_text(tree.read_text().replace("palm_m: [0.15, 0.05]", "fingers_m: [-0.05, 0.01]"))
     with pytest.raises(TreeLoadError, match=r"t.yaml:6.*param 'fingers_m' \[-0.05, 0.01\]: how far behind"):
         load_tree(str(tree))
+    tree.write_text(tree.read_text().replace("fingers_m: [-0.05, 0.01]", "shift_bounds_from: 41\n    shift_lo_m: [0.0, 0.01]"))
+    with pytest.raises(TreeLoadError, match=r"t.yaml:7.*param 'shift_lo_m' \[0.0, 0.01\]: each axis at most shift_hi_m's"):
+        load_tree(str(tree))

@@ -201,3 +201,27 @@ def test_a_walk_started_shifted_keeps_its_shift_where_the_shirt_pulls_as_the_fie
         path.append(nxt)
     assert len(path) == len(X_d)
     np.testing.assert_allclose(np.array(path) - X_d, np.tile(w0, (len(X_d), 1)), atol=1e-9)
+
+
+def test_a_task_bound_keeps_the_shift_out_of_a_direction_from_its_waypoint_on(nominal):
+    """``bounds``: a stiffer shirt makes Eq. 4 move the path in and down; from waypoint 15 on the task
+    allows no shift down (the lift must top out where demonstrated), so the shift comes back up at
+    ``max_step_m`` per waypoint before it and stays out of the bound after, while the shift in x,
+    which the bound allows, is kept."""
+    No, _, _ = nominal
+    X_d, F_d = demo(No)
+    stiff = lambda x: 1.6 * No.numpy(np.atleast_2d(x))[0]  # noqa: E731
+
+    def walk(**options):
+        tracker = ForceTracker(No, X_d, F_d, above_px=0.1, max_shift_m=0.03, **options)
+        path = [tracker.first_waypoint()]
+        while (nxt := tracker.next_waypoint(len(path) - 1, path[-1], stiff(path[-1]))) is not None:
+            path.append(nxt)
+        return np.array(path) - X_d
+
+    free, kept = walk(), walk(bounds=(15, [-0.03, 0.0], [0.03, 0.03]))
+    assert free[15:, 1].max() < -0.009  # measured: 1.1-1.3 cm down
+    assert (kept[15:, 1] >= 0).all()
+    j = np.arange(15)
+    assert (kept[:15, 1] >= -0.01 * (15 - j) - 1e-12).all() and kept[14, 1] > free[14, 1]  # it narrows before
+    np.testing.assert_allclose(kept[:, 0], free[:, 0], atol=1e-9)  # x: as the tracker moved it
