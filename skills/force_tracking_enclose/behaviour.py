@@ -62,7 +62,7 @@ def tracker_options(params: dict[str, Any]) -> dict[str, Any]:
             "horizon": int(get("horizon")), "max_step_m": float(get("max_step_m")), "forget": float(get("forget")),
             "max_shift_m": float(get("max_shift_m")), "above_px": None if above < 0 else above,
             "below_px": None if below < 0 else below,
-            "w0": np.asarray(get("offset_m"), float),
+            "w0": np.asarray(get("offset_m"), float), "proper_only": bool(get("proper_fit_only")),
             "bounds": None if int(get("shift_bounds_from")) < 0 else (int(get("shift_bounds_from")),
                                                                      np.asarray(get("shift_lo_m"), float),
                                                                      np.asarray(get("shift_hi_m"), float))}
@@ -101,6 +101,9 @@ class ForceTrackingEnclose(StepwiseSkill):
         "fit_informative_only": Param("bool", False, "tracking: Eq. 3 fits only the readings above min_force_px, and "
                                       "the path is not shifted before there are 6 of them (the paper shifts it through "
                                       "the uncorrected field meanwhile)"),
+        "proper_fit_only": Param("bool", False, "tracking: Eq. 4 moves the path only through a corrected field that "
+                                 "keeps N_o's orientation (det A > 0): a fit that mirrors it describes another contact "
+                                 "than D's, not a stiffer, softer or offset shirt (the paper moves it through any fit)"),
         "count_expected": Param("bool", False, "tracking: a reading also counts as evidence for Eq. 3 where the field "
                                 "expected more than min_force_px (a shirt that pulls less than the field reads little "
                                 "there; the paper counts readings only)"),

@@ -251,7 +251,10 @@ class ForceTracker:
     extrapolates), ``max_step_m`` (how much the shift may change per waypoint), ``max_shift_m`` (how far
     it may go in all: where D has samples), ``forget`` and ``count_expected`` (see :func:`fit_affine`),
     ``above_px`` and ``below_px`` (see :func:`shift_trajectory`), ``w0`` (the shift the walk starts
-    from; the paper's is zero) and ``bounds`` (see :meth:`limits`).
+    from; the paper's is zero), ``bounds`` (see :meth:`limits`) and ``proper_only``: Eq. 4 moves the
+    path only through a corrected field that keeps N_o's orientation (det A > 0). A stiffer, softer or
+    offset shirt scales and shifts the field; a fit that mirrors it comes from another contact than
+    D's, and a path moved through it goes where nothing says the shirt pulls less.
     """
 
     def __init__(self, No: TactileField, X_d: np.ndarray, F_d: np.ndarray, *, affine: bool = False,
@@ -259,7 +262,7 @@ class ForceTracker:
                  informative_only: bool = False, prior_points: float = 0.0, horizon: int = 0,
                  forget: float = 1.0, max_shift_m: float = 0.1, above_px: float | None = None,
                  count_expected: bool = False, w0: np.ndarray | None = None, below_px: float | None = None,
-                 bounds: tuple[int, np.ndarray, np.ndarray] | None = None):
+                 bounds: tuple[int, np.ndarray, np.ndarray] | None = None, proper_only: bool = False):
         self.No, self.X_d, self.F_d = No, np.asarray(X_d, float), np.asarray(F_d, float)
         self.affine, self.min_points, self.min_force_n, self.iters = affine, min_points, min_force_n, iters
         self.max_step_m = max_step_m  # a fit on the first few, nearly equal readings is ill-conditioned
@@ -267,6 +270,7 @@ class ForceTracker:
         self.informative_only, self.prior_points, self.horizon = informative_only, prior_points, horizon
         self.forget, self.max_shift_m = forget, max_shift_m  # the shift stays where D has samples
         self.above_px, self.below_px, self.count_expected = above_px, below_px, count_expected
+        self.proper_only = proper_only
         self.bounds = None if bounds is None else (int(bounds[0]), np.asarray(bounds[1], float), np.asarray(bounds[2], float))
         self.X_run: list[np.ndarray] = []
         self.F_run: list[np.ndarray] = []
@@ -323,6 +327,8 @@ class ForceTracker:
                                                  count_expected=self.count_expected)
         if not self.active and self.informative_only:
             return self.M @ self.X_d[t + 1] + self.w  # no evidence yet: keep the path as it is
+        if self.active and self.proper_only and np.linalg.det(self.A) <= 0:
+            return self.M @ self.X_d[t + 1] + self.w  # a mirrored field: no evidence for a move either
         end = self.steps if self.horizon <= 0 else min(self.steps, t + 1 + self.horizon)
         self.M, w, _, _ = shift_trajectory(self.No, self.A, self.b, self.X_d[t + 1:end], self.F_d[t + 1:end],
                                            w0=self.w, affine=self.affine, iters=self.iters,

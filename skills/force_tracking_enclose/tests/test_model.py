@@ -225,3 +225,25 @@ def test_a_task_bound_keeps_the_shift_out_of_a_direction_from_its_waypoint_on(no
     j = np.arange(15)
     assert (kept[:15, 1] >= -0.01 * (15 - j) - 1e-12).all() and kept[14, 1] > free[14, 1]  # it narrows before
     np.testing.assert_allclose(kept[:, 0], free[:, 0], atol=1e-9)  # x: as the tracker moved it
+
+
+def test_a_fit_that_mirrors_the_field_moves_no_path_with_proper_only(nominal):
+    """``proper_only``: a shirt whose pull turns against what the field says (one axis mirrored) makes
+    Eq. 3 fit det A < 0, and Eq. 4 would move the path through it; a stiffer shirt (det A > 0) is
+    still tracked."""
+    No, _, _ = nominal
+    X_d, F_d = demo(No)
+
+    def walk(A, **options):
+        tracker = ForceTracker(No, X_d, F_d, above_px=0.1, max_shift_m=0.03, **options)
+        path = [tracker.first_waypoint()]
+        while (nxt := tracker.next_waypoint(len(path) - 1, path[-1], No.numpy(path[-1][None])[0] @ A.T)) is not None:
+            path.append(nxt)
+        return np.abs(np.array(path) - X_d).max(), tracker
+
+    mirrored, stiff = np.diag([1.6, -1.6]), 1.6 * np.eye(2)
+    moved, tracker = walk(mirrored)
+    assert moved > 0.005 and np.linalg.det(tracker.A) < 0  # the paper's Eq. 4 follows the mirrored fit
+    kept, tracker = walk(mirrored, proper_only=True)
+    assert kept == 0.0 and tracker.active  # fitted, and not followed
+    assert walk(stiff, proper_only=True)[0] > 0.005
