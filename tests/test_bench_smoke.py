@@ -226,9 +226,10 @@ def test_hanging_walks_says_what_the_pinch_holds():
 
 
 def test_eq3_prediction_bench_scores_the_corrected_field_against_the_uncorrected(tmp_path, capsys):
-    """tests/bench/eq3_prediction.py on a kept fixed walk whose readings are an exact affine
-    distortion of N_o along the demonstration's path (the paper's premise): the paper's Eq. 3
-    predicts them (to the fit's numerics), N_o does not; a bad variant is named before anything runs."""
+    """tests/bench/eq3_prediction.py on kept fixed walks whose readings are exact affine distortions
+    of N_o along the demonstration's path (the paper's premise), one of them mirrored: the paper's
+    Eq. 3 predicts them (to the fit's numerics), N_o does not, and the mirrored walk's fits are
+    counted; a bad variant is named before anything runs."""
     import json
 
     import numpy as np
@@ -244,6 +245,8 @@ def test_eq3_prediction_bench_scores_the_corrected_field_against_the_uncorrected
     grasp = [0.70, -0.03, 0.41]
     walk = {"x_grasp": grasp, "trajectory": (X_d + [grasp[0], grasp[2]]).tolist(), "forces": F.tolist()}
     (tmp_path / "medium_fixed_0.json").write_text(json.dumps({"key": "-", "result": walk}))
+    mirrored = {**walk, "forces": (load_field(params["field"]).numpy(X_d) @ np.diag([1.4, -1.2]).T).tolist()}
+    (tmp_path / "medium_fixed_1.json").write_text(json.dumps({"key": "-", "result": mirrored}))  # det A < 0
     script = bench_script("eq3_prediction")
     assert script.main(["--shirts", "medium", "--runs", str(tmp_path),
                         "--variant", "paper:forget=1,prior_points=0,min_force_px=0.2,fit_informative_only=0"]) == 0
@@ -252,6 +255,8 @@ def test_eq3_prediction_bench_scores_the_corrected_field_against_the_uncorrected
     paper = next(line for line in out.splitlines() if line.strip().startswith("paper")).split()
     nt, no = (float(paper[i].split("/")[0]) for i in (2, 4))
     assert nt < 0.01 and no > 0.3
+    flipped, fitted = map(int, paper[paper.index("mirrored") + 2].split("/"))
+    assert 0 < flipped < fitted  # the mirrored walk's fits, not the other's
     with pytest.raises(SystemExit):
         script.main(["--runs", str(tmp_path), "--variant", "typo:forgett=1"])
     assert "no such walk param ['forgett']" in capsys.readouterr().err

@@ -11,8 +11,10 @@ rebased as the tree's ``rebase`` does) sees the same path, and its prediction of
 ``--horizon`` waypoints' readings can be scored against what was read there. Printed per shirt: the
 median and p90 error (px) of N_t with the tree's walk params (``shipped``) and with each
 ``--variant`` (NAME:param=value,... over the tree's params), each beside N_o's and the
-demonstration's own profile's on the same steps (those where that Eq. 3 is fitted). Seconds; no
-simulation.
+demonstration's own profile's on the same steps (those where that Eq. 3 is fitted); how many of
+the walks that tracker would have moved off the fixed path (and the earliest waypoint it would), and
+how many of its fits mirror N_o (det A <= 0: no stiffer, softer or offset shirt gives one; the
+walk's ``proper_fit_only`` moves nothing through them). Seconds; no simulation.
 """
 
 from __future__ import annotations
@@ -68,6 +70,8 @@ def main(argv: list[str] | None = None) -> int:
     for shirt in args.shirts:
         # per tracker, on the steps where its Eq. 3 is fitted: its error, N_o's and the demonstration's
         errors: dict[str, list[tuple[float, float, float]]] = {n: [] for n in variants}
+        first_moves: dict[str, list[int]] = {n: [] for n in variants}  # per walk moved: the first waypoint moved
+        mirrored, fits = {n: 0 for n in variants}, {n: 0 for n in variants}  # steps fitted, and of them mirrored
         walks = sorted(Path(args.runs).glob(f"{shirt}_fixed_*.json"))
         for f in walks:
             run = json.loads(f.read_text())["result"]
@@ -76,14 +80,22 @@ def main(argv: list[str] | None = None) -> int:
             F = F - (F[0] - F_d[0])  # rebased, as the tree's walk compares them
             P = No.numpy(T)
             trackers = {n: ForceTracker(No, X_d, F_d, **tracker_options({**params, **ch})) for n, ch in variants.items()}
+            moved: dict[str, int | None] = {n: None for n in variants}
             for t in range(len(T) - 1):
                 ahead = slice(t + 1, min(len(T), t + 1 + args.horizon))
                 for n, tr in trackers.items():
-                    tr.next_waypoint(t, T[t], F[t])
+                    nxt = tr.next_waypoint(t, T[t], F[t])
+                    if moved[n] is None and np.abs(nxt - X_d[t + 1]).max() > 1e-9:
+                        moved[n] = t + 1
                     if tr.active:
+                        fits[n] += 1
+                        mirrored[n] += bool(np.linalg.det(tr.A) <= 0)
                         errors[n] += zip(np.linalg.norm(P[ahead] @ tr.A.T + tr.b - F[ahead], axis=1),
                                          np.linalg.norm(P[ahead] - F[ahead], axis=1),
                                          np.linalg.norm(F_d[ahead] - F[ahead], axis=1))
+            for n, k in moved.items():
+                if k is not None:
+                    first_moves[n].append(k)
         if not walks:
             print(f"{shirt}: no kept fixed walks in {args.runs}")
             continue
@@ -95,8 +107,11 @@ def main(argv: list[str] | None = None) -> int:
                 continue
             e = np.array(e)
             med, p90 = np.median(e, axis=0), np.percentile(e, 90, axis=0)
+            moves = (f"moves {len(first_moves[n])}/{len(walks)} walks"
+                     + (f" (first at waypoint {min(first_moves[n])})" if first_moves[n] else ""))
             print(f"  {n:12s} N_t {med[0]:.2f}/{p90[0]:.2f}   N_o {med[1]:.2f}/{p90[1]:.2f}   "
-                  f"demonstration {med[2]:.2f}/{p90[2]:.2f}   ({len(e)} predictions)")
+                  f"demonstration {med[2]:.2f}/{p90[2]:.2f}   ({len(e)} predictions)   {moves}   "
+                  f"mirrored fits {mirrored[n]}/{fits[n]}")
     return 0
 
 
