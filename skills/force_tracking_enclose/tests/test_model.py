@@ -206,7 +206,7 @@ def test_a_walk_started_shifted_keeps_its_shift_where_the_shirt_pulls_as_the_fie
 def test_a_task_bound_keeps_the_shift_out_of_a_direction_from_its_waypoint_on(nominal):
     """``bounds``: a stiffer shirt makes Eq. 4 move the path in and down; from waypoint 15 on the task
     allows no shift down (the lift must top out where demonstrated), so the shift comes back up at
-    ``max_step_m`` per waypoint before it and stays out of the bound after, while the shift in x,
+    ``max_step_m`` per waypoint before it and stays within the bound after, while the shift in x,
     which the bound allows, is kept."""
     No, _, _ = nominal
     X_d, F_d = demo(No)
