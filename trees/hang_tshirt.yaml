@@ -144,7 +144,7 @@ root:
                                            # field predicts 3 px over it: far over its validation RMSE (0.23 px), so its own error does not move it
                   rebase: true             # compare shear relative to the grasp's: a pinch that already reads 4.6 px
                                            # (seed 2; the demonstration's read 0.3) made the tracker pull less all the way
-                  proper_fit_only: true    # a fit of Eq. 3 that mirrors N_o (det A < 0) moves nothing: the medium's bench runs 0
+                  proper_fit_only: true    # a fit of Eq. 3 that mirrors N_o (det A <= 0) moves nothing: the medium's bench runs 0
                                            # and 9 fitted A_zz -5.2 and -1.4 where the pull turned down, and were lowered 3 cm
                   timeout_s: 300.0
                 inputs: {x_grasp: "{x_grasp}", hanger_centre: "{hanger_centre}", free_tip: "{free_tip}", hook_top: "{hook_top}"}
