@@ -325,10 +325,10 @@ class ForceTracker:
                                                  nominal=np.array(self.P_run), informative_only=self.informative_only,
                                                  prior_points=self.prior_points, forget=self.forget,
                                                  count_expected=self.count_expected)
-        if not self.active and self.informative_only:
-            return self.M @ self.X_d[t + 1] + self.w  # no evidence yet: keep the path as it is
-        if self.active and self.proper_only and np.linalg.det(self.A) <= 0:
-            return self.M @ self.X_d[t + 1] + self.w  # a mirrored field: no evidence for a move either
+        unfitted = not self.active and self.informative_only
+        mirrored = self.active and self.proper_only and np.linalg.det(self.A) <= 0
+        if unfitted or mirrored:  # no evidence yet, or none for a move: keep the path as it is
+            return self.M @ self.X_d[t + 1] + self.w
         end = self.steps if self.horizon <= 0 else min(self.steps, t + 1 + self.horizon)
         self.M, w, _, _ = shift_trajectory(self.No, self.A, self.b, self.X_d[t + 1:end], self.F_d[t + 1:end],
                                            w0=self.w, affine=self.affine, iters=self.iters,
