@@ -146,6 +146,8 @@ root:
                                            # (seed 2; the demonstration's read 0.3) made the tracker pull less all the way
                   proper_fit_only: true    # a fit of Eq. 3 that mirrors N_o (det A <= 0) moves nothing: the medium's bench runs 0
                                            # and 9 fitted A_zz -5.2 and -1.4 where the pull turned down, and were lowered 3 cm
+                  downhill_only: true      # the shift steps (2 cm a waypoint) only where the step itself is predicted to track
+                                           # better: stiff large's runs 0-2 swung from +3 to -3 cm in x over three waypoints, to the limit
                   timeout_s: 300.0
                 inputs: {x_grasp: "{x_grasp}", hanger_centre: "{hanger_centre}", free_tip: "{free_tip}", hook_top: "{hook_top}"}
                 outputs: {peak_force_px: "{peak_force_px}", trajectory: "{trajectory}", forces: "{forces}", x_end: "{x_end}",

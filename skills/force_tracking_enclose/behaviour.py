@@ -63,6 +63,7 @@ def tracker_options(params: dict[str, Any]) -> dict[str, Any]:
             "max_shift_m": float(get("max_shift_m")), "above_px": None if above < 0 else above,
             "below_px": None if below < 0 else below,
             "w0": np.asarray(get("offset_m"), float), "proper_only": bool(get("proper_fit_only")),
+            "downhill_only": bool(get("downhill_only")),
             "bounds": None if int(get("shift_bounds_from")) < 0 else (int(get("shift_bounds_from")),
                                                                      np.asarray(get("shift_lo_m"), float),
                                                                      np.asarray(get("shift_hi_m"), float))}
@@ -104,6 +105,9 @@ class ForceTrackingEnclose(StepwiseSkill):
         "proper_fit_only": Param("bool", False, "tracking: Eq. 4 moves the path only through a corrected field that "
                                  "keeps N_o's orientation (det A > 0): a fit that mirrors it describes another contact "
                                  "than D's, not a stiffer, softer or offset shirt (the paper moves it through any fit)"),
+        "downhill_only": Param("bool", False, "tracking: the shift takes a step only where the corrected field "
+                               "predicts the step itself tracks better than staying (Eq. 4's optimum may lie across a "
+                               "ridge of the field, walked to at max_step_m a waypoint; the paper goes straight there)"),
         "count_expected": Param("bool", False, "tracking: a reading also counts as evidence for Eq. 3 where the field "
                                 "expected more than min_force_px (a shirt that pulls less than the field reads little "
                                 "there; the paper counts readings only)"),

@@ -156,6 +156,21 @@ def fit_affine(No: TactileField, X_run: np.ndarray, F_run: np.ndarray, *, min_po
     return sol[:2].T, sol[2], True
 
 
+def _counted(pred: np.ndarray, F_d: np.ndarray, above_px: float | None, below_px: float | None) -> np.ndarray:
+    """Which points Eq. 4 counts (see :func:`shift_trajectory`'s ``above_px`` and ``below_px``)."""
+    if above_px is None:
+        return np.ones(len(F_d), bool)
+    mag, mag_d = np.linalg.norm(pred, axis=1), np.linalg.norm(F_d, axis=1)
+    return (mag > mag_d + above_px) | (mag < mag_d - below_px if below_px is not None else False)
+
+
+def tracking_error(pred: np.ndarray, F_d: np.ndarray, above_px: float | None = None,
+                   below_px: float | None = None) -> float:
+    """Eq. 4's objective for predicted shear ``pred`` along the demonstration's ``F_d``: the mean
+    ``||pred - F^d||`` over the points counted."""
+    return float((np.linalg.norm(pred - F_d, axis=1) * _counted(pred, F_d, above_px, below_px)).mean())
+
+
 def shift_trajectory(No: TactileField, A: np.ndarray, b: np.ndarray, X_d: np.ndarray, F_d: np.ndarray, *,
                      w0: np.ndarray | None = None, affine: bool = False, iters: int = 8,
                      max_shift_m: float = 0.1, h: float = 1e-4,
@@ -193,16 +208,11 @@ def shift_trajectory(No: TactileField, A: np.ndarray, b: np.ndarray, X_d: np.nda
     def residuals(batch: np.ndarray) -> np.ndarray:
         return No.numpy(batch) @ A.T + b
 
-    mag_d = np.linalg.norm(F_d, axis=1)
-
     def counted(pred: np.ndarray) -> np.ndarray:
-        if above_px is None:
-            return np.ones(n, bool)
-        mag = np.linalg.norm(pred, axis=1)
-        return (mag > mag_d + above_px) | (mag < mag_d - below_px if below_px is not None else False)
+        return _counted(pred, F_d, above_px, below_px)
 
     def cost(pred: np.ndarray) -> float:
-        return float((np.linalg.norm(pred - F_d, axis=1) * counted(pred)).mean())
+        return tracking_error(pred, F_d, above_px, below_px)
 
     before = best = None
     for it in range(max(1, iters)):
@@ -251,10 +261,14 @@ class ForceTracker:
     extrapolates), ``max_step_m`` (how much the shift may change per waypoint), ``max_shift_m`` (how far
     it may go in all: where D has samples), ``forget`` and ``count_expected`` (see :func:`fit_affine`),
     ``above_px`` and ``below_px`` (see :func:`shift_trajectory`), ``w0`` (the shift the walk starts
-    from; the paper's is zero), ``bounds`` (see :meth:`limits`) and ``proper_only``: Eq. 4 moves the
+    from; the paper's is zero), ``bounds`` (see :meth:`limits`), ``proper_only``: Eq. 4 moves the
     path only through a corrected field that keeps N_o's orientation (det A > 0). A stiffer, softer or
     offset shirt scales and shifts the field; a fit that mirrors it comes from another contact than
-    D's, and a path moved through it goes where nothing says the shirt pulls less.
+    D's, and a path moved through it goes where nothing says the shirt pulls less. ``downhill_only``:
+    the shift takes a step (at most ``max_step_m``) only where N_t predicts the step itself tracks
+    better than staying. Eq. 4 may find its optimum on the far side of a ridge of the field; walked
+    there a step at a time, the path crosses the ridge (measured on stiff large: the shift swung from
+    +3 cm to -3 cm in x over three waypoints, and the shear rose from 5 to 10.7 px on the way).
     """
 
     def __init__(self, No: TactileField, X_d: np.ndarray, F_d: np.ndarray, *, affine: bool = False,
@@ -262,7 +276,8 @@ class ForceTracker:
                  informative_only: bool = False, prior_points: float = 0.0, horizon: int = 0,
                  forget: float = 1.0, max_shift_m: float = 0.1, above_px: float | None = None,
                  count_expected: bool = False, w0: np.ndarray | None = None, below_px: float | None = None,
-                 bounds: tuple[int, np.ndarray, np.ndarray] | None = None, proper_only: bool = False):
+                 bounds: tuple[int, np.ndarray, np.ndarray] | None = None, proper_only: bool = False,
+                 downhill_only: bool = False):
         self.No, self.X_d, self.F_d = No, np.asarray(X_d, float), np.asarray(F_d, float)
         self.affine, self.min_points, self.min_force_n, self.iters = affine, min_points, min_force_n, iters
         self.max_step_m = max_step_m  # a fit on the first few, nearly equal readings is ill-conditioned
@@ -270,7 +285,7 @@ class ForceTracker:
         self.informative_only, self.prior_points, self.horizon = informative_only, prior_points, horizon
         self.forget, self.max_shift_m = forget, max_shift_m  # the shift stays where D has samples
         self.above_px, self.below_px, self.count_expected = above_px, below_px, count_expected
-        self.proper_only = proper_only
+        self.proper_only, self.downhill_only = proper_only, downhill_only
         self.bounds = None if bounds is None else (int(bounds[0]), np.asarray(bounds[1], float), np.asarray(bounds[2], float))
         self.X_run: list[np.ndarray] = []
         self.F_run: list[np.ndarray] = []
@@ -330,9 +345,19 @@ class ForceTracker:
         if unfitted or mirrored:  # no evidence yet, or none for a move: keep the path as it is
             return self.M @ self.X_d[t + 1] + self.w
         end = self.steps if self.horizon <= 0 else min(self.steps, t + 1 + self.horizon)
-        self.M, w, _, _ = shift_trajectory(self.No, self.A, self.b, self.X_d[t + 1:end], self.F_d[t + 1:end],
+        X_d, F_d = self.X_d[t + 1:end], self.F_d[t + 1:end]
+        M_was, w_was = self.M, self.w
+        self.M, w, _, _ = shift_trajectory(self.No, self.A, self.b, X_d, F_d,
                                            w0=self.w, affine=self.affine, iters=self.iters,
                                            max_shift_m=self.max_shift_m, above_px=self.above_px,
                                            below_px=self.below_px, bounds=(lo, hi))
         self.w = np.clip(self._w_from + np.clip(w - self._w_from, -self.max_step_m, self.max_step_m), lo, hi)
+        if self.downhill_only and not (np.array_equal(self.w, w_was) and np.array_equal(self.M, M_was)):
+            if self.predicted_error(X_d, F_d, self.M, self.w) >= self.predicted_error(X_d, F_d, M_was, w_was):
+                self.M, self.w = M_was, w_was  # the step Eq. 4 would take now is not the better for it
         return self.M @ self.X_d[t + 1] + self.w
+
+    def predicted_error(self, X_d: np.ndarray, F_d: np.ndarray, M: np.ndarray, w: np.ndarray) -> float:
+        """Eq. 4's objective along ``X_d, F_d`` walked as ``M x + w``, through the latest fit of Eq. 3."""
+        pred = self.No.numpy(X_d @ M.T + w) @ self.A.T + self.b
+        return tracking_error(pred, F_d, self.above_px, self.below_px)

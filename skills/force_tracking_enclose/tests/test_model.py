@@ -247,3 +247,42 @@ def test_a_fit_that_mirrors_the_field_moves_no_path_with_proper_only(nominal):
     kept, tracker = walk(mirrored, proper_only=True)
     assert kept == 0.0 and tracker.active  # fitted, and not followed
     assert walk(stiff, proper_only=True)[0] > 0.005
+
+
+class RidgeField:
+    """Shear in x rising along +x (the shirt as demonstrated pulls where the path is 3 cm further -x),
+    with or without a ridge 1 cm to the path's -x side: a field Eq. 4 sees across at once."""
+
+    def __init__(self, ridge_px: float):
+        self.ridge_px = ridge_px
+
+    def numpy(self, X: np.ndarray) -> np.ndarray:
+        x, y = np.atleast_2d(X).T
+        return np.stack([10 * (x + 0.03) + self.ridge_px * np.exp(-((x + 0.01) / 0.004) ** 2), 20 * y**2 + 0.5], 1)
+
+
+def test_downhill_only_takes_no_step_over_a_ridge_eq4_looks_across():
+    """``downhill_only``: Eq. 4 finds the demonstration's pull 3 cm to the side and the paper's tracker
+    walks there at ``max_step_m`` a waypoint, over the ridge between; each step must now itself be
+    predicted to track better. Without a ridge it goes the whole way as the paper's does."""
+    s = np.linspace(0, 1, 25)
+    X_d = np.stack([np.zeros(25), 0.1 * s], 1)
+
+    def walk(field, **options):
+        F_d = field.numpy(X_d - [0.03, 0.0])
+        tracker = ForceTracker(field, X_d, F_d, max_shift_m=0.03, **options)
+        x, errs, path = tracker.first_waypoint(), [], []
+        for t in range(tracker.steps):
+            F = field.numpy(x)[0]  # the shirt is the field (Eq. 3 has nothing to correct)
+            errs.append(np.linalg.norm(F - F_d[t]))
+            path.append(x)
+            if (x := tracker.next_waypoint(t, x, F)) is None:
+                break
+        return max(errs), np.array(path)[-1] - X_d[-1]
+
+    crossed, w_paper = walk(RidgeField(4.0))
+    assert crossed > 3.0 and np.allclose(w_paper, [-0.03, 0.0])  # measured: 4.2 on the ridge
+    stayed, w_kept = walk(RidgeField(4.0), downhill_only=True)
+    assert stayed < 0.5 and np.allclose(w_kept, 0.0)  # measured: 0.31, the error before Eq. 3 switches on
+    _, w_open = walk(RidgeField(0.0), downhill_only=True)
+    assert np.allclose(w_open, [-0.03, 0.0])
