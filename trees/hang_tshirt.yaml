@@ -151,7 +151,7 @@ root:
                   timeout_s: 300.0
                 inputs: {x_grasp: "{x_grasp}", hanger_centre: "{hanger_centre}", free_tip: "{free_tip}", hook_top: "{hook_top}"}
                 outputs: {peak_force_px: "{peak_force_px}", trajectory: "{trajectory}", forces: "{forces}", x_end: "{x_end}",
-                          stopped_by: "{stopped_by}"}
+                          stopped_by: "{stopped_by}", peak_shear_n: "{peak_shear_n}", forces_n: "{forces_n}"}
               - skill: collar_margin
                 name: margin
                 outputs: {margin_m: "{margin_m}", free_arm_inside: "{free_arm_inside}", collar_at_top: "{collar_at_top}"}

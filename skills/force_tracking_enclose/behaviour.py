@@ -191,6 +191,7 @@ class ForceTrackingEnclose(StepwiseSkill):
         "peak_force_px": Port("float", "largest shear proxy seen"),
         "peak_shear_n": Port("float", "largest shear force the pad itself estimated (N), at the same readings: "
                              "where the markers saturate the proxy under-reads it"),
+        "forces_n": Port("list", "the pad's own shear force estimate (N) at each waypoint's reading, beside forces"),
         "x_end": Port("vec3", "the last waypoint reached (world, m): where the shirt is let go"),
         "stopped_by": Port("str", "why the walk ended: end (its last waypoint), force_limit, held_back (the arm did "
                            "not settle at a waypoint: the shirt held it back, or something blocks it), motion (another "
@@ -259,6 +260,8 @@ class ForceTrackingEnclose(StepwiseSkill):
     def initialise(self) -> None:
         self.visited: list[list[float]] = []
         self.forces: list[list[float]] = []
+        self.forces_n: list[float] = []
+        self.F_n = 0.0  # the pad's own estimate (N) at the reading self.F is from
         self.peak = 0.0
         self.peak_n = 0.0
         self.why = ""  # set where a step fails: what stopped_by reports
@@ -281,7 +284,9 @@ class ForceTrackingEnclose(StepwiseSkill):
         yield from self.settle(self.p["settle_s"])
         frame = self.pad.read()
         self.F = plane_force(frame, self.p["shear_from"])
-        for value, limit, unit, what in self._limits(self._note(frame, self.F)):
+        values = self._note(frame, self.F)
+        self.F_n = values[1]
+        for value, limit, unit, what in self._limits(values):
             if value > limit:
                 self._stop_at_limit(x, f"{what} {value:.2f} {unit} over the limit {limit:g} {unit}: stopped")
 
@@ -318,7 +323,7 @@ class ForceTrackingEnclose(StepwiseSkill):
         self._watched = (frame.stamp_s, *values)
         for (value, limit, unit, what), now, rise in zip(self._limits(values, rises), values, rises):
             if value > limit:
-                self.F = F
+                self.F, self.F_n = F, values[1]
                 X = self.arm.state().X_WT
                 self._stop_at_limit(np.array([X[0, 3] - self.origin[0], X[2, 3] - self.origin[2]]),
                                     f"{what} {now:.2f} {unit}, rising {rise:.2f} {unit} a frame, would pass the limit "
@@ -327,6 +332,7 @@ class ForceTrackingEnclose(StepwiseSkill):
     def _record(self, x: np.ndarray) -> None:
         self.visited.append([float(v) for v in self._world(x)[[0, 2]]])
         self.forces.append([float(v) for v in self.F])
+        self.forces_n.append(float(self.F_n))
 
     def _clear(self, x: np.ndarray) -> np.ndarray:
         """``x`` (relative to the grasp) pushed clear of the hanger: the tool point off the free arm by
@@ -432,6 +438,7 @@ class ForceTrackingEnclose(StepwiseSkill):
             self.write("x_end", [self.visited[-1][0], self.p["plane_y"], self.visited[-1][1]])
         self.write("trajectory", self.visited)
         self.write("forces", self.forces)
+        self.write("forces_n", self.forces_n)
         self.write("peak_force_px", self.peak)
         self.write("peak_shear_n", self.peak_n)
         self.write("stopped_by", "end" if ok else self.why or ("timeout" if self.timed_out else "halted"))

@@ -81,6 +81,7 @@ def run_one(doc: dict, robot: str, seed: int, max_time_s: float = 400.0) -> dict
             "free_arm_inside": bb.get("free_arm_inside"), "free_arm_covered": bb.get("free_arm_covered"),
             "collar_at_top": [bb[k] for k in ("collar_at_top", "collar_at_top_2") if bb.get(k) is not None],
             "walked_again": bb.get("peak_force_px_2") is not None,
+            "peak_shear_n": bb.get("peak_shear_n"), "forces_n": bb.get("forces_n", []),
             "forces": bb.get("forces", []), "trajectory": bb.get("trajectory", []),
             "forces_2": bb.get("forces_2", []), "trajectory_2": bb.get("trajectory_2", []),
             "x_grasp": bb.get("x_grasp"), "stopped_by": bb.get("stopped_by"), "slipped": bb.get("pinch_slipped"),

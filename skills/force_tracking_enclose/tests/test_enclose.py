@@ -73,7 +73,7 @@ def enclose(method: str, demo: str, **params) -> dict:
     return {"skill": "force_tracking_enclose", "params": {"method": method, "demo": demo, **params},
             "inputs": {"x_grasp": "{grasp}"},
             "outputs": {"trajectory": "{trajectory}", "forces": "{forces}", "peak_force_px": "{peak}",
-                        "peak_shear_n": "{peak_n}", "stopped_by": "{stopped_by}"}}
+                        "peak_shear_n": "{peak_n}", "forces_n": "{forces_n}", "stopped_by": "{stopped_by}"}}
 
 
 def test_fixed_walks_the_demonstration_and_feels_the_stretch(tmp_path, vtbt_harness):
@@ -361,7 +361,10 @@ def test_the_sensors_shear_keeps_rising_where_the_markers_saturate(tmp_path, vtb
                                                        force_limit_px=40.0)), robot=robot, max_time_s=60)
         assert res.status == "SUCCESS", (source, res.reason)
         read[source] = np.linalg.norm(np.array(res.outputs["forces"]), axis=1)
+        read[source + " N"] = np.array(res.outputs["forces_n"])  # the pad's own estimate beside either
     markers, sensor = read["markers"], read["sensor"]
+    np.testing.assert_allclose(read["markers N"], read["sensor N"], rtol=1e-6)  # one walk, read two ways
+    np.testing.assert_allclose(read["markers N"], sensor, rtol=1e-6)
     assert len(markers) == len(sensor)
     assert np.abs(markers[:4] - sensor[:4]).max() < 0.3  # a light pull: the same reading (1 px per N)
     assert sensor[-1] > 1.4 * markers[-1], (markers, sensor)  # measured here: 9.4 N against 5.9 px
