@@ -183,6 +183,11 @@ def _table(results: dict, shirts: list[str], runs: int, limit: float) -> str:
 
     lines += tally("failed runs, the collar at the top of the last walk that rose to the tip (collar_at_top):",
                    lambda r: r["collar_at_top"][-1] if r.get("collar_at_top") else None)
+    peaks_n = [(s, [r["peak_shear_n"] for r in results[s]["proposed"] if r.get("peak_shear_n") is not None])
+               for s in shirts]
+    if any(n for _, n in peaks_n):  # (runs kept before it was recorded: left out)
+        lines.append("the pad's own shear force estimate, peak over the proposed runs that recorded it:")
+        lines += [f"  {s}: {max(n):.1f} N ({len(n)} of {len(results[s]['proposed'])} runs)" for s, n in peaks_n if n]
     lines += tally("failed runs, how the walk ended (end, force_limit, held_back, motion, timeout, slipped):",
                    lambda r: None if "stopped_by" not in r  # (runs kept before it was recorded: left out)
                    else ("slipped" if r.get("slipped") else r["stopped_by"]) or "no walk")

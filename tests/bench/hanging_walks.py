@@ -235,22 +235,13 @@ def failures(events: list[dict[str, Any]]) -> list[str]:
 
 def rest_with(st: Station, over: dict[str, dict[str, Any]]) -> list[dict[str, Any]]:
     """The tree's steps after the grasp, the named skill nodes' params changed (checked by load_variants)."""
-    from skills.force_tracking_enclose.collect import skill_node, walk_nodes
+    from skills.force_tracking_enclose.collect import skill_node
 
     rest = copy.deepcopy(st.rest)
     for node_name, params in over.items():
         node = skill_node(rest, node_name)
         node["params"] = {**node.get("params", {}), **params}
-    for walk in walk_nodes(rest):
-        with_peak_n(walk)
     return rest
-
-
-def with_peak_n(walk: dict[str, Any]) -> dict[str, Any]:
-    """The walk node, its pad's own peak shear force estimate (N) wired out too (the shipped tree
-    does not wire it): the mean marker shear the walk tracks and limits under-reads the pull."""
-    walk["outputs"] = {**walk.get("outputs", {}), "peak_shear_n": "{peak_shear_n}"}
-    return walk
 
 
 def walk_variant(st: Station, seed: int, name: str, over: dict[str, Any], out: Path, trace: bool,
@@ -263,7 +254,7 @@ def walk_variant(st: Station, seed: int, name: str, over: dict[str, Any], out: P
     if rest:
         status, failed = st.tick(st.tree(rest_with(st, over)), 900.0)
     else:
-        walk = with_peak_n(copy.deepcopy(walk_node(st.doc)))
+        walk = copy.deepcopy(walk_node(st.doc))
         walk["params"].update(over)
         margin = {"skill": "collar_margin", "name": "margin",
                   "outputs": {"margin_m": "{margin_m}", "free_arm_inside": "{free_arm_inside}",
@@ -282,7 +273,7 @@ def walk_variant(st: Station, seed: int, name: str, over: dict[str, Any], out: P
             "walked_again": _STORAGE.get("/trajectory_2") is not None, "let_go": st.let_go,
             "collar_at_top": [_STORAGE[k] for k in ("/collar_at_top", "/collar_at_top_2")
                               if _STORAGE.get(k) is not None],
-            **{k: np.asarray(_STORAGE[f"/{k}"], float).round(4).tolist() for k in ("trajectory", "forces")
+            **{k: np.asarray(_STORAGE[f"/{k}"], float).round(4).tolist() for k in ("trajectory", "forces", "forces_n")
                if _STORAGE.get(f"/{k}") is not None},  # the (first) walk's path and shear, to plot or compare
             "wall_s": round(time.monotonic() - w0, 1)}
 

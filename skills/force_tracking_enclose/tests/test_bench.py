@@ -37,6 +37,11 @@ def test_table_counts_successes_and_averages_margins_per_method():
     text = _table(results, ["medium"], 2, 12.0)
     assert text.splitlines()[-2:] == ["failed runs, how the walk ended (end, force_limit, held_back, motion, timeout, "
                                       "slipped):", "  medium fixed: force_limit 1, slipped 1"]
+    assert "shear force estimate" not in text  # no run recorded the pad's own estimate
+    results["medium"]["proposed"][0]["peak_shear_n"] = 21.5
+    results["medium"]["fixed"][1]["peak_shear_n"] = 40.0  # the fixed path's: not the proposed column
+    text = _table(results, ["medium"], 2, 12.0)
+    assert "  medium: 21.5 N (1 of 2 runs)" in text.splitlines()
 
 
 def test_a_kept_run_is_reused_only_under_the_same_key(tmp_path):
