@@ -132,6 +132,8 @@ root:
                                              # demonstration's ends at the hook (the medium's runs 5 and 9: a finger 32 N on it)
                   force_limit_px: 14.0       # protects the gel; it does not catch a slip of the pinch (2 x 0.8 x 20 N = 32 N):
                                              # measured at a 10 N grip, the mean read 3-7 px at 13-16 N (markers saturate where the shirt covers little of the gel)
+                  shear_limit_n: 25.0        # ... so the pad's own estimate is limited too: the pinch holds 32 N, the medium's hung bench
+                                             # walks peak at 8.6-14.3 N; stiff large's run 5 read 0.7 px at 20.4 N, then 22.3 px in one frame
                   # Algorithm 2 as the station needs it (the paper's defaults in vtbt skills force_tracking_enclose):
                   min_force_px: 1.5        # the grasp alone reads 0.2-0.6 px: only a rising shear is evidence for Eq. 3
                   fit_informative_only: true
