@@ -283,6 +283,6 @@ def test_downhill_only_takes_no_step_over_a_ridge_eq4_looks_across():
     crossed, w_paper = walk(RidgeField(4.0))
     assert crossed > 3.0 and np.allclose(w_paper, [-0.03, 0.0])  # measured: 4.2 on the ridge
     stayed, w_kept = walk(RidgeField(4.0), downhill_only=True)
-    assert stayed < 0.5 and np.allclose(w_kept, 0.0)  # measured: 0.31, the error before Eq. 3 switches on
+    assert stayed < 0.5 and np.allclose(w_kept, 0.0)  # measured: 0.31, the unshifted path's own error
     _, w_open = walk(RidgeField(0.0), downhill_only=True)
     assert np.allclose(w_open, [-0.03, 0.0])
