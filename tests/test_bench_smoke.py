@@ -260,3 +260,26 @@ def test_eq3_prediction_bench_scores_the_corrected_field_against_the_uncorrected
     with pytest.raises(SystemExit):
         script.main(["--runs", str(tmp_path), "--variant", "typo:forgett=1"])
     assert "no such walk param ['forgett']" in capsys.readouterr().err
+
+
+def test_hanging_walks_trace_names_what_of_the_robot_presses_on_the_hanger():
+    """--trace's contact log: a finger resting on the hanger's arm is named with its weight; the
+    cloth's (flex) contacts and the robot's own are left out."""
+    import mujoco
+
+    walks = bench_script("hanging_walks")
+    xml = """<mujoco><option timestep="0.002"/><worldbody>
+      <geom name="hanger_left" type="capsule" fromto="-0.2 0 0.3 0.2 0 0.3" size="0.005"/>
+      <geom name="floor" type="plane" size="1 1 0.1"/>
+      <body name="finger" pos="0 0 0.33"><freejoint/>
+        <geom name="robot/right_finger_link" type="box" size="0.02 0.02 0.012" mass="1"/></body>
+      <body name="palm" pos="0.5 0 0.1"><freejoint/>
+        <geom name="robot/palm" type="box" size="0.02 0.02 0.1" mass="1"/></body>
+    </worldbody></mujoco>"""
+    model = mujoco.MjModel.from_xml_string(xml)
+    data = mujoco.MjData(model)
+    for _ in range(500):
+        mujoco.mj_step(model, data)
+    touches = walks.robot_on_hanger(model, data)
+    assert {tuple(t[:2]) for t in touches} == {("robot/right_finger_link", "hanger_left")}, touches  # the box's contact points
+    assert sum(t[2] for t in touches) == pytest.approx(9.81, rel=0.05)  # the finger's 1 kg, at rest on the wire

@@ -17,7 +17,8 @@ own ``release``, ``draw_fingers_out``, ``let_it_settle`` and ``hangs_on_both_arm
 watches beside the walk are left out. Printed: per seed the grasp, per variant the verdict, the
 safety margin, the part of the free arm inside the shirt at the release and the peak shear; at the
 end, per variant, how many of its walks hung and from which seeds.
-``--trace`` also keeps the cloth's vertices and the tool every second (``s<seed>_<variant>.npz``).
+``--trace`` also keeps the cloth's vertices and the tool every second (``s<seed>_<variant>.npz``) and
+what of the robot touches the hanger then, with the normal force (``s<seed>_<variant>_contacts.json``).
 
 ``--rest`` runs the whole rest of the tree instead (its watches beside the walk and what it does
 after them included), and a variant maps skill node names to the params it changes in them, e.g.::
@@ -148,6 +149,7 @@ class Station:
         self.backend = MujocoBackend(robot=robot)
         self.tracing = trace
         self.trace: list[tuple[float, np.ndarray, np.ndarray]] = []
+        self.touches: list[dict[str, Any]] = []  # per traced second: robot geom -> hanger geom, N
 
     def tree(self, children: list[dict[str, Any]]) -> Any:
         import yaml
@@ -208,8 +210,32 @@ class Station:
             if self.tracing and (not self.trace or b.clock.now_s() - self.trace[-1][0] >= 1.0):
                 t = self.truth()
                 self.trace.append((b.clock.now_s(), t.vertices["shirt"].copy(), t.points["tcp"].copy()))
+                self.touches.append({"t": round(b.clock.now_s(), 2), "tcp": t.points["tcp"].round(4).tolist(),
+                                     "contacts": robot_on_hanger(b.model, b.data)})
             b.advance(period)
         return root.status.name, failures(monitor.events())
+
+
+def robot_on_hanger(model: Any, data: Any) -> list[list[Any]]:
+    """Each contact between a robot geom and a hanger geom now: [robot geom, hanger geom, normal N].
+    Why: a walk held back short of its waypoint may be the fingers pressing on the hanger, which the
+    pad does not feel."""
+    import mujoco
+
+    from vtbt.backends.mujoco.forces import contact_force_on
+
+    name = lambda g: mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_GEOM, int(g)) or f"geom{int(g)}"  # noqa: E731
+    out = []
+    for i in range(data.ncon):
+        g = data.contact.geom[i]
+        if min(g) < 0:  # a flex (cloth) contact
+            continue
+        a, b = name(g[0]), name(g[1])
+        if a.startswith("hanger"):
+            a, b = b, a
+        if b.startswith("hanger") and not a.startswith("hanger"):
+            out.append([a, b, round(contact_force_on(model, data, i, int(g[0]))[0], 2)])
+    return out
 
 
 def step_under_way(events: list[dict[str, Any]]) -> str:
@@ -266,6 +292,7 @@ def walk_variant(st: Station, seed: int, name: str, over: dict[str, Any], out: P
     if trace:
         np.savez_compressed(out / f"s{seed}_{name}.npz", t=np.array([r[0] for r in st.trace]),
                             V=np.array([r[1] for r in st.trace]), tcp=np.array([r[2] for r in st.trace]))
+        (out / f"s{seed}_{name}_contacts.json").write_text(json.dumps(st.touches))
     get = lambda k: None if _STORAGE.get(k) is None else float(_STORAGE[k])  # noqa: E731
     return {"seed": seed, "variant": name, "status": status, "failed": failed, "left_arm_enclosed": bool(hung),
             "margin_m": get("/margin_m"), "free_arm_inside": get("/free_arm_inside"),
