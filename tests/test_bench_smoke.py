@@ -263,8 +263,8 @@ def test_eq3_prediction_bench_scores_the_corrected_field_against_the_uncorrected
 
 
 def test_hanging_walks_trace_names_what_of_the_robot_presses_on_the_hanger():
-    """--trace's contact log: a finger resting on the hanger's arm is named with its weight; the
-    cloth's (flex) contacts and the robot's own are left out."""
+    """--trace's contact log: a finger resting on the hanger's arm is named with its weight; a
+    contact that does not touch the hanger (the palm on the floor) is left out."""
     import mujoco
 
     walks = bench_script("hanging_walks")

@@ -228,7 +228,7 @@ def robot_on_hanger(model: Any, data: Any) -> list[list[Any]]:
     out = []
     for i in range(data.ncon):
         g = data.contact.geom[i]
-        if min(g) < 0:  # a flex (cloth) contact
+        if (data.contact.flex[i] >= 0).any():  # the cloth's, as the pads tell it (sensors.py)
             continue
         a, b = name(g[0]), name(g[1])
         if a.startswith("hanger"):
