@@ -283,3 +283,44 @@ def test_hanging_walks_trace_names_what_of_the_robot_presses_on_the_hanger():
     touches = walks.robot_on_hanger(model, data)
     assert {tuple(t[:2]) for t in touches} == {("robot/right_finger_link", "hanger_left")}, touches  # the box's contact points
     assert sum(t[2] for t in touches) == pytest.approx(9.81, rel=0.05)  # the finger's 1 kg, at rest on the wire
+
+
+def test_collar_passage_tells_a_shirt_draped_on_the_free_arm_from_one_hanging_below_it(tmp_path, capsys):
+    """tests/bench/collar_passage.py on a two-frame trace: the shirt as built, draped on both
+    arms (the free arm inside, the neckline's left end on the arm, the front edge 1.2 cm in front
+    of it), then as settled for the task (its left half below the free arm: short, nothing on it);
+    a trace is read as the shirt it names, and one walked on another shirt than --shirt says is refused."""
+    import mujoco
+    import numpy as np
+
+    from vtbt.backends.mujoco.backend import MujocoBackend
+    from vtbt.backends.mujoco.garments import SHIRTS, Hanger, shirt_mesh
+
+    passage = bench_script("collar_passage")
+    draped = shirt_mesh(SHIRTS["medium"], Hanger()).points
+    b = MujocoBackend(robot="robots/tshirt_hanging/setup.yaml")
+    m, d = b.model, b.data
+    d.qpos[:] = np.load("robots/tshirt_hanging/start_medium.npz")["qpos"]
+    mujoco.mj_forward(m, d)
+    f = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_FLEX, "shirt")
+    settled = d.flexvert_xpos[m.flex_vertadr[f]: m.flex_vertadr[f] + m.flex_vertnum[f]].copy()
+
+    on = passage.passage(draped, "medium")
+    assert on["inside"] == 1.0 and on["passes"] == "inside"
+    assert on["front_y"] == pytest.approx(-0.012, abs=1e-6)
+    assert ("s", 3, 0) in [n for n, _ in on["collar_on_arm"]]  # the collar's left end, on the free arm
+    below = passage.passage(settled, "medium")
+    assert below["inside"] == 0.0 and below["passes"] == "short" and below["margin_m"] < -0.15
+    assert below["collar_on_arm"] == []
+
+    trace = tmp_path / "s0_x.npz"
+    np.savez(trace, t=np.array([0.0, 1.0]), V=np.stack([draped, settled]), tcp=np.zeros((2, 3)), shirt=np.array("medium"))
+    assert passage.main([str(trace)]) == 0
+    rows = capsys.readouterr().out.splitlines()[1:]
+    assert rows[0].split()[1:4] == [f"{100 * on['margin_m']:+.1f}cm", "1.00", "inside"] and "s30 " in rows[0]
+    assert rows[1].split()[2:4] == ["0.00", "short"] and rows[1].endswith(" -")
+    assert passage.main([str(trace), "--shirt", "stiff_large"]) == 2
+    assert "walked on medium, not stiff_large" in capsys.readouterr().err
+    np.savez(trace, t=np.array([0.0]), V=draped[None])  # an older trace: no shirt named
+    assert passage.main([str(trace)]) == 2 and "names no shirt: pass --shirt" in capsys.readouterr().err
+    assert passage.main([str(trace), "--shirt", "medium"]) == 0

@@ -17,7 +17,8 @@ own ``release``, ``draw_fingers_out``, ``let_it_settle`` and ``hangs_on_both_arm
 watches beside the walk are left out. Printed: per seed the grasp, per variant the verdict, the
 safety margin, the part of the free arm inside the shirt at the release and the peak shear; at the
 end, per variant, how many of its walks hung and from which seeds.
-``--trace`` also keeps the cloth's vertices and the tool every second (``s<seed>_<variant>.npz``) and
+``--trace`` also keeps the cloth's vertices and the tool every second (``s<seed>_<variant>.npz``, with the
+shirt's name; ``collar_passage.py`` reads it) and
 what of the robot touches the hanger then, with the normal force (``s<seed>_<variant>_contacts.json``).
 
 ``--rest`` runs the whole rest of the tree instead (its watches beside the walk and what it does
@@ -290,8 +291,11 @@ def walk_variant(st: Station, seed: int, name: str, over: dict[str, Any], out: P
     t = st.truth()
     hung = arm_enclosure(t.vertices["shirt"], t.labels["faces"], t.points["hanger"], t.points["left_tip"]).enclosed
     if trace:
+        from vtbt.backends.mujoco.garments import shirt_of
+
         np.savez_compressed(out / f"s{seed}_{name}.npz", t=np.array([r[0] for r in st.trace]),
-                            V=np.array([r[1] for r in st.trace]), tcp=np.array([r[2] for r in st.trace]))
+                            V=np.array([r[1] for r in st.trace]), tcp=np.array([r[2] for r in st.trace]),
+                            shirt=np.array(shirt_of(st.backend.model).name))
         (out / f"s{seed}_{name}_contacts.json").write_text(json.dumps(st.touches))
     get = lambda k: None if _STORAGE.get(k) is None else float(_STORAGE[k])  # noqa: E731
     return {"seed": seed, "variant": name, "status": status, "failed": failed, "left_arm_enclosed": bool(hung),
