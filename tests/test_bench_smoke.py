@@ -287,9 +287,10 @@ def test_hanging_walks_trace_names_what_of_the_robot_presses_on_the_hanger():
 
 def test_collar_passage_tells_a_shirt_draped_on_the_free_arm_from_one_hanging_below_it(tmp_path, capsys):
     """tests/bench/collar_passage.py on a two-frame trace: the shirt as built, draped on both
-    arms (the free arm inside, the neckline's left end on the arm, the front edge 1.2 cm in front
-    of it), then as settled for the task (its left half below the free arm: short, nothing on it);
-    a trace is read as the shirt it names, and one walked on another shirt than --shirt says is refused."""
+    arms (the free arm inside, the neckline's left end on it, the front edge 1.2 cm in front of it
+    and the back edge 1.2 cm behind), then as settled for the task (its left half below the free
+    arm: short, nothing on it). A trace is read as the shirt it names; one walked on another shirt
+    than --shirt says is refused."""
     import mujoco
     import numpy as np
 
@@ -307,7 +308,7 @@ def test_collar_passage_tells_a_shirt_draped_on_the_free_arm_from_one_hanging_be
 
     on = passage.passage(draped, "medium")
     assert on["inside"] == 1.0 and on["passes"] == "inside"
-    assert on["front_y"] == pytest.approx(-0.012, abs=1e-6)
+    assert on["front_y"] == pytest.approx(-0.012, abs=1e-6) and on["back_y"] == pytest.approx(0.012, abs=1e-6)
     assert ("s", 3, 0) in [n for n, _ in on["collar_on_arm"]]  # the collar's left end, on the free arm
     below = passage.passage(settled, "medium")
     assert below["inside"] == 0.0 and below["passes"] == "short" and below["margin_m"] < -0.15

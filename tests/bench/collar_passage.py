@@ -11,7 +11,7 @@ and is dragged along it until it slips off. Per second: the safety margin (the p
 past the tip), the part of the free arm inside the shirt (sampled as the tree's checks sample it),
 how the collar passes the arm (``vtbt.perception.enclosure.collar_pass``), the front neck edge's
 depth by the arm (``front_y``: median y of its vertices within 3 cm of the arm in the hanger plane;
-the arm is at y 0), and which collar vertices lie on the arm (within 1.2 cm of its axis).
+the arm is at y 0), the back neck edge's (``back_y``), and which collar vertices lie on the arm (within 1.2 cm of its axis).
 """
 
 from __future__ import annotations
@@ -51,14 +51,16 @@ def passage(V: np.ndarray, shirt: str) -> dict[str, Any]:
     centre, tip = np.array(hanger.centre, float), hanger.tip(-1)
     enclosure = arm_enclosure(V, mesh.triangles, centre, tip)  # sampled as the tree's checks sample it
     margin = safety_margin(V[neck], tip)
-    front = np.array([i for i in neck if names[i][0] == "f"])
-    in_plane = V[front][:, [0, 2]]
-    near, _ = _segment_distance(np.insert(in_plane, 1, 0.0, axis=1), centre * [1, 0, 1], tip * [1, 0, 1])
-    by_arm = front[near < BY_ARM_M]
+    def depth_by_arm(layer: str) -> float | None:
+        edge = np.array([i for i in neck if names[i][0] == layer])
+        flat = V[edge] * [1.0, 0.0, 1.0]
+        near, _ = _segment_distance(flat, centre * [1, 0, 1], tip * [1, 0, 1])
+        return float(np.median(V[edge[near < BY_ARM_M], 1])) if (near < BY_ARM_M).any() else None
+
     dist, along = _segment_distance(V[neck], centre, tip)
     on_arm = [(names[i], round(float(s), 2)) for i, d, s in zip(neck, dist, along) if d < ON_ARM_M]
     return {"margin_m": margin, "inside": enclosure.fraction, "passes": collar_pass(enclosure, margin),
-            "front_y": float(np.median(V[by_arm, 1])) if len(by_arm) else None, "collar_on_arm": on_arm}
+            "front_y": depth_by_arm("f"), "back_y": depth_by_arm("b"), "collar_on_arm": on_arm}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -82,16 +84,16 @@ def main(argv: list[str] | None = None) -> int:
                f"unknown shirt {shirt!r} (one of {', '.join(SHIRTS)})" if shirt else "names no shirt: pass --shirt")
         print(f"{ns.trace}: {why}", file=sys.stderr)
         return 2
-    print("   t s  margin  inside  passes     front_y  collar vertices on the free arm (layer, column, row; along it)")
+    print("   t s  margin  inside  passes     front_y   back_y  collar vertices on the free arm (layer, column, row; along it)")
     for k in np.flatnonzero(t >= ns.from_s):
         try:
             p = passage(V[k], shirt)
         except ValueError as e:
             print(f"{ns.trace}: {e}", file=sys.stderr)
             return 2
-        fy = "-" if p["front_y"] is None else f"{100 * p['front_y']:+.1f} cm"
+        fy, by = ("-" if p[k_] is None else f"{100 * p[k_]:+.1f} cm" for k_ in ("front_y", "back_y"))
         on = ", ".join(f"{''.join(map(str, n))} {s:.2f}" for n, s in p["collar_on_arm"]) or "-"
-        print(f"{t[k]:6.1f} {100 * p['margin_m']:+6.1f}cm  {p['inside']:5.2f}  {p['passes']:9s}  {fy:>8s}  {on}")
+        print(f"{t[k]:6.1f} {100 * p['margin_m']:+6.1f}cm  {p['inside']:5.2f}  {p['passes']:9s}  {fy:>8s} {by:>8s}  {on}")
     return 0
 
 
