@@ -11,12 +11,14 @@ and is dragged along it until it slips off. Per second: the safety margin (the p
 past the tip), the part of the free arm inside the shirt (sampled as the tree's checks sample it),
 how the collar passes the arm (``vtbt.perception.enclosure.collar_pass``), the front neck edge's
 depth by the arm (``front_y``: median y of its vertices within 3 cm of the arm in the hanger plane;
-the arm is at y 0), the back neck edge's (``back_y``), and which collar vertices lie on the arm (within 1.2 cm of its axis).
+the arm is at y 0), the back neck edge's (``back_y``), and which collar vertices lie on the arm
+(within 1.2 cm of its axis).
 """
 
 from __future__ import annotations
 
 import argparse
+import functools
 import sys
 from pathlib import Path
 from typing import Any
@@ -37,24 +39,36 @@ def _segment_distance(P: np.ndarray, a: np.ndarray, b: np.ndarray) -> tuple[np.n
     return np.linalg.norm(P - (a + t[:, None] * ab), axis=1), t
 
 
-def passage(V: np.ndarray, shirt: str) -> dict[str, Any]:
-    """One frame of cloth vertices ``V`` (n x 3, world) of the station's ``shirt``: see the module."""
+@functools.lru_cache(maxsize=None)
+def _collar(shirt: str) -> tuple[Any, dict[int, tuple], np.ndarray, dict[str, np.ndarray]]:
+    """The shirt's mesh as built, its vertices' (layer, column, row), its neckline and that
+    neckline's front and back edges: the same for every frame of a trace."""
     from vtbt.backends.mujoco.garments import SHIRTS, Hanger, shirt_mesh
-    from vtbt.perception.enclosure import arm_enclosure, collar_pass, safety_margin
 
-    garment, hanger = SHIRTS[shirt], Hanger()
-    mesh = shirt_mesh(garment, hanger)
-    if V.shape != mesh.points.shape:
-        raise ValueError(f"{len(V)} vertices: not the {shirt} shirt's {len(mesh.points)}")
+    garment = SHIRTS[shirt]
+    mesh = shirt_mesh(garment, Hanger())
     names = {i: k for k, i in mesh.index.items()}
     neck = np.array(mesh.neckline(garment))
+    edges = {layer: np.array([i for i in neck if names[i][0] == layer]) for layer in "fb"}
+    return mesh, names, neck, edges
+
+
+def passage(V: np.ndarray, shirt: str) -> dict[str, Any]:
+    """One frame of cloth vertices ``V`` (n x 3, world) of the station's ``shirt``: see the module."""
+    from vtbt.backends.mujoco.garments import Hanger
+    from vtbt.perception.enclosure import arm_enclosure, collar_pass, safety_margin
+
+    mesh, names, neck, edges = _collar(shirt)
+    if V.shape != mesh.points.shape:
+        raise ValueError(f"{len(V)} vertices: not the {shirt} shirt's {len(mesh.points)}")
+    hanger = Hanger()
     centre, tip = np.array(hanger.centre, float), hanger.tip(-1)
     enclosure = arm_enclosure(V, mesh.triangles, centre, tip)  # sampled as the tree's checks sample it
     margin = safety_margin(V[neck], tip)
+
     def depth_by_arm(layer: str) -> float | None:
-        edge = np.array([i for i in neck if names[i][0] == layer])
-        flat = V[edge] * [1.0, 0.0, 1.0]
-        near, _ = _segment_distance(flat, centre * [1, 0, 1], tip * [1, 0, 1])
+        edge = edges[layer]
+        near, _ = _segment_distance(V[edge] * [1.0, 0.0, 1.0], centre * [1, 0, 1], tip * [1, 0, 1])
         return float(np.median(V[edge[near < BY_ARM_M], 1])) if (near < BY_ARM_M).any() else None
 
     dist, along = _segment_distance(V[neck], centre, tip)
@@ -79,9 +93,10 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{ns.trace}: not a hanging_walks.py --trace file (arrays t, V): {e}", file=sys.stderr)
         return 2
     shirt = ns.shirt or named
-    if shirt is None or shirt not in SHIRTS or (named and ns.shirt and named != ns.shirt):
-        why = (f"walked on {named}, not {ns.shirt}" if named and ns.shirt and named != ns.shirt else
-               f"unknown shirt {shirt!r} (one of {', '.join(SHIRTS)})" if shirt else "names no shirt: pass --shirt")
+    why = (f"walked on {named}, not {ns.shirt}" if named and ns.shirt and named != ns.shirt
+           else "names no shirt: pass --shirt" if shirt is None
+           else f"unknown shirt {shirt!r} (one of {', '.join(SHIRTS)})" if shirt not in SHIRTS else None)
+    if why:
         print(f"{ns.trace}: {why}", file=sys.stderr)
         return 2
     print("   t s  margin  inside  passes     front_y   back_y  collar vertices on the free arm (layer, column, row; along it)")
