@@ -353,11 +353,13 @@ class ForceTracker:
                                            below_px=self.below_px, bounds=(lo, hi))
         self.w = np.clip(self._w_from + np.clip(w - self._w_from, -self.max_step_m, self.max_step_m), lo, hi)
         if self.downhill_only and not (np.array_equal(self.w, w_was) and np.array_equal(self.M, M_was)):
-            if self.predicted_error(X_d, F_d, self.M, self.w) >= self.predicted_error(X_d, F_d, M_was, w_was):
+            stepped, stayed = self.predicted_errors(X_d, F_d, [(self.M, self.w), (M_was, w_was)])
+            if stepped >= stayed:
                 self.M, self.w = M_was, w_was  # the step Eq. 4 would take now is not the better for it
         return self.M @ self.X_d[t + 1] + self.w
 
-    def predicted_error(self, X_d: np.ndarray, F_d: np.ndarray, M: np.ndarray, w: np.ndarray) -> float:
-        """Eq. 4's objective along ``X_d, F_d`` walked as ``M x + w``, through the latest fit of Eq. 3."""
-        pred = self.No.numpy(X_d @ M.T + w) @ self.A.T + self.b
-        return tracking_error(pred, F_d, self.above_px, self.below_px)
+    def predicted_errors(self, X_d: np.ndarray, F_d: np.ndarray, walks: list[tuple[np.ndarray, np.ndarray]]) -> list[float]:
+        """Eq. 4's objective along ``X_d, F_d`` walked as each ``M x + w`` of ``walks``, through the
+        latest fit of Eq. 3: one pass of N_o over them all (the update's cost is N_o's passes)."""
+        pred = self.No.numpy(np.concatenate([X_d @ M.T + w for M, w in walks])) @ self.A.T + self.b
+        return [tracking_error(p, F_d, self.above_px, self.below_px) for p in np.split(pred, len(walks))]
