@@ -96,10 +96,21 @@ def back_off(x: np.ndarray, a: np.ndarray, b: np.ndarray, clearance_m: float, ne
 
 def _moved_clear(x: np.ndarray, a: np.ndarray, b: np.ndarray, clearance_m: float, near: np.ndarray, far: np.ndarray,
                  direction: np.ndarray, step_m: float, most_m: float) -> np.ndarray:
-    """``x`` moved along ``direction`` (unit) in steps of ``step_m`` until ``x + near``-``x + far`` is
-    ``clearance_m`` from ``a``-``b``, or by ``most_m``."""
-    for k in range(1, int(most_m / step_m) + 1):
+    """``x`` moved along ``direction`` (unit) by the least whole number of ``step_m`` that puts
+    ``x + near``-``x + far`` ``clearance_m`` from ``a``-``b``, or by ``most_m``.
+
+    The distance between a segment translated by ``t * direction`` and a fixed one is the distance
+    from the point ``t * direction`` to a convex set (their Minkowski difference), so it is convex
+    in ``t``: the steps that are still too near form one run from 0, and a bisection over the step
+    count finds its end (about 9 distance checks where stepping took up to 400)."""
+    def clear(k: int) -> bool:
         y = x + direction * (k * step_m)
-        if segments_distance(y + near, y + far, a, b) >= clearance_m:
-            return y
-    return x + direction * most_m
+        return segments_distance(y + near, y + far, a, b) >= clearance_m
+
+    lo, hi = 0, int(most_m / step_m)  # not clear at lo (the caller checked); hi: the last step allowed
+    if hi < 1 or not clear(hi):
+        return x + direction * most_m
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        lo, hi = (lo, mid) if clear(mid) else (mid, hi)
+    return x + direction * (hi * step_m)

@@ -115,3 +115,27 @@ def test_a_palm_given_back_to_front_is_refused_at_its_line(tmp_path):
     tree.write_text(tree.read_text().replace("fingers_m: [-0.05, 0.01]", "shift_bounds_from: 41\n    shift_lo_m: [0.0, 0.01]"))
     with pytest.raises(TreeLoadError, match=r"t.yaml:7.*param 'shift_lo_m' \[0.0, 0.01\]: each axis at most shift_hi_m's"):
         load_tree(str(tree))
+
+
+def test_the_move_clear_is_the_least_whole_step_a_scan_finds():
+    """The bisection over step counts lands on the step a 1 mm scan from the start would stop at
+    (the distance is convex in the move, so the too-near steps are one run from 0), for random
+    tool points, gripper segments and directions round the arm and the hook's stem."""
+    from skills.force_tracking_enclose.clearance import _moved_clear, segments_distance
+
+    rng = np.random.default_rng(3)
+    checked = 0
+    for _ in range(400):
+        x = rng.uniform(-0.12, 0.12, 2)
+        near, far = rng.uniform(-0.15, 0.05, 2), rng.uniform(-0.15, 0.05, 2)
+        a, b = rng.uniform(-0.1, 0.1, 2), rng.uniform(-0.1, 0.1, 2)
+        u = rng.normal(size=2)
+        u /= np.linalg.norm(u)
+        c = rng.uniform(0.01, 0.06)
+        if segments_distance(x + near, x + far, a, b) >= c:
+            continue
+        scan = next((x + u * (k * 0.001) for k in range(1, 401)
+                     if segments_distance(x + u * (k * 0.001) + near, x + u * (k * 0.001) + far, a, b) >= c), x + u * 0.4)
+        assert np.allclose(_moved_clear(x, a, b, c, near, far, u, 0.001, 0.4), scan, atol=1e-12)
+        checked += 1
+    assert checked > 100
